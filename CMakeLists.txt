@@ -1,0 +1,66 @@
+cmake_minimum_required(VERSION 3.25)
+project(fathom VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+# The binaries are built on the machine that runs them (make demo / make test), so tuning for the
+# host CPU is safe and lets the kernels use AVX2/AVX-512. Turn off to build portable packages.
+option(FATHOM_NATIVE "Optimize for the build machine's CPU" ON)
+option(FATHOM_BUILD_TESTS "Build the test suites" ON)
+option(FATHOM_BUILD_BENCH "Build the benchmarks" ON)
+option(FATHOM_FUZZ "Build libFuzzer targets (needs clang)" OFF)
+option(FATHOM_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+
+# Designated initializers leave members at their defaults on purpose; GCC 12 reports false
+# maybe-uninitialized warnings inside nlohmann::json.
+add_compile_options(-Wall -Wextra -Wpedantic -Wno-unused-parameter -Wno-missing-field-initializers -Wno-maybe-uninitialized)
+if(FATHOM_NATIVE)
+  add_compile_options(-march=native)
+endif()
+if(FATHOM_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Threads REQUIRED)
+find_package(ZLIB REQUIRED)
+find_package(BZip2 REQUIRED)
+find_package(PNG REQUIRED)
+find_package(JPEG REQUIRED)
+find_package(TIFF REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(TBB REQUIRED)
+find_package(pugixml REQUIRED)
+find_package(GDCM REQUIRED)
+
+# One library; every front end (the command today, the browser server and bindings later) links it.
+file(GLOB_RECURSE FATHOM_SOURCES CONFIGURE_DEPENDS src/fathom/*.cpp)
+add_library(fathom STATIC ${FATHOM_SOURCES})
+target_include_directories(fathom PUBLIC src)
+target_link_libraries(fathom
+  PUBLIC TBB::tbb Threads::Threads
+  PRIVATE ZLIB::ZLIB BZip2::BZip2 PNG::PNG JPEG::JPEG TIFF::TIFF nlohmann_json::nlohmann_json
+          pugixml::pugixml gdcmMSFF gdcmDSED gdcmCommon)
+target_include_directories(fathom PRIVATE ${GDCM_INCLUDE_DIRS})
+
+file(GLOB_RECURSE FATHOM_APP_SOURCES CONFIGURE_DEPENDS apps/fathom/*.cpp)
+add_executable(fathom_app ${FATHOM_APP_SOURCES})
+set_target_properties(fathom_app PROPERTIES OUTPUT_NAME fathom RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+target_link_libraries(fathom_app PRIVATE fathom CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_include_directories(fathom_app PRIVATE apps/fathom)
+
+if(FATHOM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(FATHOM_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+add_subdirectory(fuzz)

@@ -1,0 +1,19 @@
+// Placeholder until the autotf command lands: it says so plainly and exits 2.
+#include <iostream>
+
+#include "commands/Commands.h"
+
+namespace fathom::app {
+
+void addAutotfCommand(CLI::App& app, Action& action) {
+  CLI::App* command = app.add_subcommand("autotf", "(not built yet)");
+  command->allow_extras();
+  command->callback([&action] {
+    action = [] {
+      std::cerr << "fathom: 'autotf' is not implemented yet\n";
+      return 2;
+    };
+  });
+}
+
+}  // namespace fathom::app

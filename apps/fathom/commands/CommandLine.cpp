@@ -1,0 +1,36 @@
+#include "commands/CommandLine.h"
+
+#include "fathom/core/Error.h"
+
+namespace fathom::app {
+
+void InputOptions::add(CLI::App& command) {
+  command.add_option("input", path, "volume file, DICOM folder, or TIFF slice folder/glob")->required();
+  command.add_option("--format", format, "force a reader: nrrd, metaimage, nifti, tiff, dicom, vtk, vti, slc, raw");
+  command.add_option("--dims", dims, "raw: dimensions X,Y,Z")->delimiter(',')->expected(3);
+  command.add_option("--type", type, "raw: voxel type u8 i8 u16 i16 u32 i32 f32 f64");
+  command.add_option("--spacing", spacing, "raw: voxel spacing a,b,c")->delimiter(',')->expected(3);
+  command.add_option("--endian", endian, "raw: byte order")->check(CLI::IsMember({"little", "big"}));
+  command.add_option("--header-bytes", headerBytes, "raw: bytes to skip at the start");
+  command.add_option("--channels", channels, "raw: interleaved channels per voxel")->check(CLI::PositiveNumber);
+}
+
+ReadOptions InputOptions::readOptions() const {
+  ReadOptions options;
+  options.format = format;
+  bool anyRaw = !dims.empty() || !type.empty();
+  if (anyRaw) {
+    if (dims.size() != 3 || type.empty())
+      throw ParameterError(path + ": a raw file needs both --dims X,Y,Z and --type");
+    options.format = options.format.empty() ? "raw" : options.format;
+    options.rawDims = Index3{dims[0], dims[1], dims[2]};
+    options.rawType = voxelTypeFromString(type);
+    if (spacing.size() == 3) options.rawSpacing = {spacing[0], spacing[1], spacing[2]};
+    options.rawBigEndian = endian == "big";
+    options.rawHeaderBytes = headerBytes;
+    options.rawChannels = channels;
+  }
+  return options;
+}
+
+}  // namespace fathom::app

@@ -1,0 +1,19 @@
+// Placeholder until the ops command lands: it says so plainly and exits 2.
+#include <iostream>
+
+#include "commands/Commands.h"
+
+namespace fathom::app {
+
+void addOpsCommand(CLI::App& app, Action& action) {
+  CLI::App* command = app.add_subcommand("ops", "(not built yet)");
+  command->allow_extras();
+  command->callback([&action] {
+    action = [] {
+      std::cerr << "fathom: 'ops' is not implemented yet\n";
+      return 2;
+    };
+  });
+}
+
+}  // namespace fathom::app

@@ -1,0 +1,66 @@
+// The `fathom` command. Exit status: 0 success, 1 internal error, 2 bad input or usage.
+#include <cstdio>
+#include <iostream>
+
+#include "commands/Commands.h"
+#include "commands/CommandLine.h"
+#include "fathom/core/Error.h"
+#include "fathom/core/Parallel.h"
+
+int main(int argc, char** argv) {
+  using namespace fathom;
+  CLI::App app{"fathom: explore volume data with image-based transfer functions", "fathom"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "fathom 0.1.0");
+  int threads = 0;
+  app.add_option("--threads", threads, "worker threads (default: all cores)")->check(CLI::NonNegativeNumber);
+
+  app::Action action;
+  app::addInfoCommand(app, action);
+  app::addOpsCommand(app, action);
+  app::addApplyCommand(app, action);
+  app::addRenderCommand(app, action);
+  app::addSliceCommand(app, action);
+  app::addHistogramCommand(app, action);
+  app::addIsovaluesCommand(app, action);
+  app::addAutotfCommand(app, action);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& help) {
+    return app.exit(help);
+  } catch (const CLI::CallForAllHelp& help) {
+    return app.exit(help);
+  } catch (const CLI::CallForVersion& version) {
+    return app.exit(version);
+  } catch (const CLI::ParseError& error) {
+    app.exit(error);
+    return 2;
+  }
+
+  ThreadLimit limit(threads);
+  try {
+    return action ? action() : 2;
+  } catch (const CancelledError& error) {
+    std::cerr << "fathom: cancelled: " << error.what() << "\n";
+    return 130;
+  } catch (const InputError& error) {
+    std::cerr << "fathom: " << error.what() << "\n";
+    return 2;
+  } catch (const ParameterError& error) {
+    std::cerr << "fathom: " << error.what() << "\n";
+    return 2;
+  } catch (const IoError& error) {
+    std::cerr << "fathom: " << error.what() << "\n";
+    return 2;
+  } catch (const OutOfMemoryError& error) {
+    std::cerr << "fathom: " << error.what() << "\n";
+    return 2;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "fathom: out of memory\n";
+    return 2;
+  } catch (const std::exception& error) {
+    std::cerr << "fathom: internal error: " << error.what() << "\n";
+    return 1;
+  }
+}

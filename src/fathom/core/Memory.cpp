@@ -1,0 +1,70 @@
+#include "fathom/core/Memory.h"
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <fstream>
+#include <limits>
+#include <sstream>
+#include <string>
+
+#include "fathom/core/Error.h"
+
+namespace fathom {
+namespace {
+uint64_t readMeminfoField(const std::string& field) {
+  std::ifstream meminfo("/proc/meminfo");
+  std::string key;
+  uint64_t kibibytes = 0;
+  std::string unit;
+  while (meminfo >> key >> kibibytes >> unit)
+    if (key == field + ":") return kibibytes * 1024;
+  return 0;
+}
+}  // namespace
+
+uint64_t availableMemoryBytes() {
+  if (uint64_t bytes = readMeminfoField("MemAvailable")) return bytes;
+  long pages = sysconf(_SC_AVPHYS_PAGES);
+  long pageSize = sysconf(_SC_PAGESIZE);
+  return pages > 0 && pageSize > 0 ? uint64_t(pages) * uint64_t(pageSize) : 0;
+}
+
+uint64_t totalMemoryBytes() {
+  if (uint64_t bytes = readMeminfoField("MemTotal")) return bytes;
+  long pages = sysconf(_SC_PHYS_PAGES);
+  long pageSize = sysconf(_SC_PAGESIZE);
+  return pages > 0 && pageSize > 0 ? uint64_t(pages) * uint64_t(pageSize) : 0;
+}
+
+uint64_t checkedProduct(std::initializer_list<uint64_t> factors, std::string_view what) {
+  uint64_t product = 1;
+  for (uint64_t factor : factors) {
+    if (factor != 0 && product > std::numeric_limits<uint64_t>::max() / factor)
+      throw InputError(std::string(what) + ": size overflows 64 bits");
+    product *= factor;
+  }
+  return product;
+}
+
+void checkAllocation(uint64_t bytes, std::string_view what) {
+  uint64_t available = availableMemoryBytes();
+  if (available != 0 && bytes > available)
+    throw OutOfMemoryError(std::string(what) + ": needs " + formatBytes(bytes) + " but only " +
+                           formatBytes(available) + " of memory is available");
+}
+
+std::string formatBytes(uint64_t bytes) {
+  static constexpr const char* units[] = {"B", "KiB", "MiB", "GiB", "TiB", "PiB"};
+  double value = double(bytes);
+  int unit = 0;
+  while (value >= 1024.0 && unit < 5) {
+    value /= 1024.0;
+    ++unit;
+  }
+  char text[32];
+  std::snprintf(text, sizeof text, unit == 0 ? "%.0f %s" : "%.1f %s", value, units[unit]);
+  return text;
+}
+
+}  // namespace fathom

@@ -1,0 +1,41 @@
+#pragma once
+// Reading and writing volumes. The format is chosen by extension and confirmed by magic bytes;
+// every reader throws InputError/UnsupportedError/IoError whose message names the file and the
+// problem, and checks sizes against the file and the available memory before allocating.
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "fathom/volume/Volume.h"
+
+namespace fathom {
+
+struct ReadOptions {
+  // Forces a reader by name ("nrrd", "metaimage", "nifti", "tiff", "dicom", "vtk", "vti", "slc",
+  // "raw"); empty = detect.
+  std::string format;
+  // Raw files: all of dims and type are required; the rest have defaults.
+  std::optional<Index3> rawDims;
+  std::optional<VoxelType> rawType;
+  Vec3 rawSpacing{1, 1, 1};
+  bool rawBigEndian = false;
+  uint64_t rawHeaderBytes = 0;
+  int rawChannels = 1;
+};
+
+Volume readVolume(const std::filesystem::path& path, const ReadOptions& options = {});
+
+struct WriteOptions {
+  bool overwrite = false;  // without it, an existing file is never replaced (IoError)
+  std::string format;      // "nrrd", "metaimage", "nifti", "tiff"; empty = from the extension
+  bool compress = true;    // gzip for NRRD/NIfTI(.nii.gz)/MetaImage(.zraw), deflate for TIFF
+};
+
+void writeVolume(const Volume& volume, const std::filesystem::path& path, const WriteOptions& options = {});
+
+// Names of the formats each direction supports, for help texts.
+std::vector<std::string> readableFormats();
+std::vector<std::string> writableFormats();
+
+}  // namespace fathom

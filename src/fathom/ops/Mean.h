@@ -1,0 +1,20 @@
+#pragma once
+#include "fathom/ops/Operation.h"
+
+namespace fathom {
+
+// Box average over a size³ cube (separable: three 1D running sums).
+class MeanFilter final : public Operation {
+ public:
+  static const OperationInfo& describe();
+  MeanFilter(ParamSet params, const SourceInfo& source);
+
+  const OperationInfo& info() const override { return describe(); }
+  Index3 radius() const override;
+  void compute(const ConstBlock& input, const Block& output) const override;
+
+ private:
+  int size_;
+};
+
+}  // namespace fathom

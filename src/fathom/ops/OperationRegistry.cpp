@@ -1,0 +1,70 @@
+#include "fathom/ops/OperationRegistry.h"
+
+#include <functional>
+
+#include "fathom/core/Error.h"
+#include "fathom/ops/Mean.h"
+
+namespace fathom {
+
+std::string_view toString(OperationKind kind) {
+  switch (kind) {
+    case OperationKind::IntensityTable: return "intensity table";
+    case OperationKind::Neighborhood: return "neighborhood";
+    case OperationKind::Iterative: return "iterative";
+    case OperationKind::Global: return "global";
+  }
+  return "?";
+}
+
+namespace {
+struct Entry {
+  const OperationInfo& (*describe)();
+  std::unique_ptr<Operation> (*create)(ParamSet, const SourceInfo&);
+};
+
+template <class Op>
+constexpr Entry entry() {
+  return {&Op::describe, [](ParamSet params, const SourceInfo& source) -> std::unique_ptr<Operation> {
+            return std::make_unique<Op>(std::move(params), source);
+          }};
+}
+
+// The one list of operations, in the order `fathom ops` shows them.
+const std::vector<Entry>& catalog() {
+  static const std::vector<Entry> entries{
+      entry<MeanFilter>(),
+  };
+  return entries;
+}
+
+const Entry* findEntry(std::string_view name) {
+  for (const auto& candidate : catalog())
+    if (candidate.describe().name == name) return &candidate;
+  return nullptr;
+}
+}  // namespace
+
+std::vector<const OperationInfo*> allOperations() {
+  std::vector<const OperationInfo*> infos;
+  for (const auto& candidate : catalog()) infos.push_back(&candidate.describe());
+  return infos;
+}
+
+const OperationInfo* findOperation(std::string_view name) {
+  const Entry* found = findEntry(name);
+  return found ? &found->describe() : nullptr;
+}
+
+std::unique_ptr<Operation> createOperation(std::string_view name, const ParamMap& given, const SourceInfo& source,
+                                           const std::string& context) {
+  const Entry* found = findEntry(name);
+  if (!found) {
+    std::string names;
+    for (const auto* info : allOperations()) names += (names.empty() ? "" : ", ") + info->name;
+    throw ParameterError(context + ": unknown operation '" + std::string(name) + "' (known: " + names + ")");
+  }
+  return found->create(validateParameters(found->describe().params, given, context), source);
+}
+
+}  // namespace fathom
