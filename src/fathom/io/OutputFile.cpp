@@ -1,0 +1,43 @@
+#include "fathom/io/OutputFile.h"
+
+#include <unistd.h>
+
+#include <random>
+
+#include "fathom/core/Error.h"
+
+namespace fathom {
+
+void checkWritable(const std::filesystem::path& path, bool overwrite) {
+  std::error_code error;
+  if (std::filesystem::exists(path, error) && !overwrite)
+    throw IoError(path.string() + ": file exists (use --force to replace it)");
+  if (std::filesystem::is_directory(path, error)) throw IoError(path.string() + ": is a directory");
+  auto parent = path.parent_path();
+  if (!parent.empty() && !std::filesystem::is_directory(parent, error))
+    throw IoError(path.string() + ": folder " + parent.string() + " does not exist");
+}
+
+void writeAtomically(const std::filesystem::path& path, bool overwrite,
+                     const std::function<void(const std::filesystem::path&)>& write) {
+  checkWritable(path, overwrite);
+  // The temporary keeps the target's extension(s), since some writers choose codecs by name.
+  auto temporary = path;
+  temporary.replace_filename("." + path.filename().string() + "." + std::to_string(getpid()) + "-" +
+                             std::to_string(std::random_device{}() % 100000) + ".part");
+  try {
+    write(temporary);
+    std::error_code error;
+    // Re-check: the target may have appeared while we were writing.
+    if (!overwrite && std::filesystem::exists(path, error))
+      throw IoError(path.string() + ": file appeared while writing (use --force to replace it)");
+    std::filesystem::rename(temporary, path, error);
+    if (error) throw IoError(path.string() + ": cannot rename the finished file into place: " + error.message());
+  } catch (...) {
+    std::error_code ignored;
+    std::filesystem::remove(temporary, ignored);
+    throw;
+  }
+}
+
+}  // namespace fathom
