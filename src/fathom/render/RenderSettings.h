@@ -1,0 +1,51 @@
+#pragma once
+// The coloring step and the view: plain data, part of the transfer-function document ("coloring"
+// and "render" sections). Their JSON form is read and written by RenderSettingsJson.h, which the
+// document parser calls, so the render module alone decides these fields.
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace fathom {
+
+// An intensity interval shown as one colored layer (automatic transfer functions make one per
+// detected iso-value): opacity rises from 0 at `low` to `opacity` at `center` and falls to 0 at
+// `high`.
+struct ColorLayer {
+  double low = 0, center = 0, high = 0;
+  std::array<double, 3> color{1, 1, 1};  // linear RGB in [0, 1]
+  double opacity = 1;
+};
+
+struct ColoringSettings {
+  std::string colormap = "grey";              // grey, viridis, magma, inferno, plasma, hot, cool, ...
+  std::optional<std::array<double, 2>> range;  // intensities mapped to the colormap's ends; default: the field's range
+  std::vector<std::array<double, 2>> opacityPoints;  // [intensity, opacity]; empty: linear ramp over `range`
+  double opacityScale = 1;                     // multiplies the opacity table
+  std::vector<ColorLayer> layers;              // when non-empty, replaces colormap + ramp
+  bool shading = true;                         // Blinn-Phong from the processed field's gradient
+  double ambient = 0.25, diffuse = 0.7, specular = 0.3, shininess = 24;
+};
+
+struct ViewSettings {
+  double azimuth = 30, elevation = 20;  // degrees
+  double zoom = 1;
+  std::array<double, 2> pan{0, 0};       // in units of the volume's bounding radius
+  bool perspective = true;
+  double fieldOfView = 30;                // degrees, perspective only
+  int width = 512, height = 512;
+};
+
+struct RenderSettings {
+  std::string mode = "dvr";  // dvr, mip, minip, average, attenuated_mip, iso, boundary
+  ViewSettings view;
+  double sampleDistance = 0.5;  // in units of the smallest voxel spacing
+  std::array<double, 4> background{0, 0, 0, 1};
+  std::vector<double> isoValues;          // iso mode
+  std::optional<double> gradientThreshold;  // boundary mode
+  bool jitter = true;
+  std::optional<std::array<double, 6>> crop;  // physical box x0,x1,y0,y1,z0,z1 in index units
+};
+
+}  // namespace fathom
