@@ -22,9 +22,11 @@ void writeAtomically(const std::filesystem::path& path, bool overwrite,
                      const std::function<void(const std::filesystem::path&)>& write) {
   checkWritable(path, overwrite);
   // The temporary keeps the target's extension(s), since some writers choose codecs by name.
+  std::string hiddenName = ".fathom-partial-" + std::to_string(getpid()) + "-" +
+                           std::to_string(std::random_device{}() % 100000) + "-";
+  hiddenName += path.filename().string();
   auto temporary = path;
-  temporary.replace_filename("." + path.filename().string() + "." + std::to_string(getpid()) + "-" +
-                             std::to_string(std::random_device{}() % 100000) + ".part");
+  temporary.replace_filename(hiddenName);
   try {
     write(temporary);
     std::error_code error;
