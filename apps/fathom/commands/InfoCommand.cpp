@@ -52,7 +52,9 @@ int runInfo(const InfoArgs& args) {
   info["origin"] = {grid.origin.x, grid.origin.y, grid.origin.z};
   info["direction"] = grid.direction;
   info["channels"] = volume.channelCount();
-  for (auto& [key, value] : statisticsJson(stats).items()) info[key] = value;
+  // Keep the object alive: a range-for over items() of a temporary reads freed memory.
+  nlohmann::json summary = statisticsJson(stats);
+  for (auto& [key, value] : summary.items()) info[key] = value;
   if (volume.channelCount() > 1) {
     info["channel_stats"] = nlohmann::json::array();
     for (int channel = 0; channel < volume.channelCount(); ++channel)

@@ -1,0 +1,145 @@
+#include "fathom/io/Compression.h"
+
+#include <bzlib.h>
+#include <zlib.h>
+
+#include <algorithm>
+#include <climits>
+
+#include "fathom/core/Error.h"
+#include "fathom/core/Memory.h"
+
+namespace fathom {
+namespace {
+
+// zlib counts in unsigned int; feed it at most this much at a time.
+constexpr uint64_t kChunk = 1u << 30;
+
+void checkComplete(uint64_t produced, uint64_t maxBytes, bool exact, const std::string& what) {
+  if (exact && produced < maxBytes)
+    throw InputError(what + ": compressed data is truncated or too short: it holds " + std::to_string(produced) +
+                     " bytes, expected " + std::to_string(maxBytes));
+}
+
+}  // namespace
+
+bool looksGzipped(std::span<const uint8_t> bytes) {
+  return bytes.size() >= 2 && bytes[0] == 0x1f && bytes[1] == 0x8b;
+}
+
+std::vector<uint8_t> inflateBytes(std::span<const uint8_t> compressed, uint64_t maxBytes, bool exact,
+                                  const std::string& what) {
+  checkAllocation(maxBytes, what);
+  std::vector<uint8_t> output(static_cast<size_t>(maxBytes));
+  z_stream stream{};
+  // 15 + 32: accept a zlib or a gzip header.
+  if (inflateInit2(&stream, 15 + 32) != Z_OK) throw Error(what + ": cannot initialize zlib");
+  uint64_t consumed = 0, produced = 0;
+  int status = Z_OK;
+  while (produced < maxBytes) {
+    if (stream.avail_in == 0) {
+      if (consumed >= compressed.size()) break;
+      uint64_t take = std::min<uint64_t>(kChunk, compressed.size() - consumed);
+      stream.next_in = const_cast<Bytef*>(compressed.data() + consumed);
+      stream.avail_in = unsigned(take);
+      consumed += take;
+    }
+    uint64_t room = std::min<uint64_t>(kChunk, maxBytes - produced);
+    stream.next_out = output.data() + produced;
+    stream.avail_out = unsigned(room);
+    status = inflate(&stream, Z_NO_FLUSH);
+    produced += room - stream.avail_out;
+    if (status == Z_STREAM_END) {
+      // Another gzip member may follow (pigz and some NIfTI writers concatenate them).
+      uint64_t remaining = stream.avail_in + (compressed.size() - consumed);
+      if (remaining >= 2 && looksGzipped(compressed.subspan(compressed.size() - remaining))) {
+        inflateReset(&stream);
+        continue;
+      }
+      break;
+    }
+    if (status == Z_BUF_ERROR && stream.avail_in == 0 && consumed >= compressed.size()) break;
+    if (status != Z_OK && status != Z_BUF_ERROR) {
+      std::string message = stream.msg ? stream.msg : "error " + std::to_string(status);
+      inflateEnd(&stream);
+      throw InputError(what + ": corrupt compressed data (" + message + ")");
+    }
+  }
+  inflateEnd(&stream);
+  checkComplete(produced, maxBytes, exact, what);
+  output.resize(size_t(produced));
+  return output;
+}
+
+std::vector<uint8_t> bunzip2Bytes(std::span<const uint8_t> compressed, uint64_t maxBytes, bool exact,
+                                  const std::string& what) {
+  checkAllocation(maxBytes, what);
+  std::vector<uint8_t> output(static_cast<size_t>(maxBytes));
+  bz_stream stream{};
+  if (BZ2_bzDecompressInit(&stream, 0, 0) != BZ_OK) throw Error(what + ": cannot initialize bzip2");
+  uint64_t consumed = 0, produced = 0;
+  while (produced < maxBytes) {
+    if (stream.avail_in == 0) {
+      if (consumed >= compressed.size()) break;
+      uint64_t take = std::min<uint64_t>(kChunk, compressed.size() - consumed);
+      stream.next_in = reinterpret_cast<char*>(const_cast<uint8_t*>(compressed.data() + consumed));
+      stream.avail_in = unsigned(take);
+      consumed += take;
+    }
+    uint64_t room = std::min<uint64_t>(kChunk, maxBytes - produced);
+    stream.next_out = reinterpret_cast<char*>(output.data() + produced);
+    stream.avail_out = unsigned(room);
+    int status = BZ2_bzDecompress(&stream);
+    produced += room - stream.avail_out;
+    if (status == BZ_STREAM_END) break;
+    if (status != BZ_OK) {
+      BZ2_bzDecompressEnd(&stream);
+      throw InputError(what + ": corrupt bzip2 data (error " + std::to_string(status) + ")");
+    }
+  }
+  BZ2_bzDecompressEnd(&stream);
+  checkComplete(produced, maxBytes, exact, what);
+  output.resize(size_t(produced));
+  return output;
+}
+
+namespace {
+std::vector<uint8_t> deflateWith(std::span<const uint8_t> data, int windowBits, const std::string& what) {
+  z_stream stream{};
+  if (deflateInit2(&stream, 6, Z_DEFLATED, windowBits, 8, Z_DEFAULT_STRATEGY) != Z_OK)
+    throw Error(what + ": cannot initialize zlib");
+  std::vector<uint8_t> output(deflateBound(&stream, uLong(std::min<uint64_t>(data.size(), ULONG_MAX))) + 64);
+  uint64_t consumed = 0;
+  int status = Z_OK;
+  do {
+    if (stream.avail_in == 0 && consumed < data.size()) {
+      uint64_t take = std::min<uint64_t>(kChunk, data.size() - consumed);
+      stream.next_in = const_cast<Bytef*>(data.data() + consumed);
+      stream.avail_in = unsigned(take);
+      consumed += take;
+    }
+    if (stream.total_out + 65536 > output.size()) output.resize(output.size() * 2);
+    uint64_t room = std::min<uint64_t>(kChunk, output.size() - stream.total_out);
+    stream.next_out = output.data() + stream.total_out;
+    stream.avail_out = unsigned(room);
+    status = deflate(&stream, consumed >= data.size() && stream.avail_in == 0 ? Z_FINISH : Z_NO_FLUSH);
+    if (status == Z_STREAM_ERROR) {
+      deflateEnd(&stream);
+      throw Error(what + ": compression failed");
+    }
+  } while (status != Z_STREAM_END);
+  output.resize(size_t(stream.total_out));
+  deflateEnd(&stream);
+  return output;
+}
+}  // namespace
+
+std::vector<uint8_t> gzipBytes(std::span<const uint8_t> data, const std::string& what) {
+  return deflateWith(data, 15 + 16, what);
+}
+
+std::vector<uint8_t> zlibBytes(std::span<const uint8_t> data, const std::string& what) {
+  return deflateWith(data, 15, what);
+}
+
+}  // namespace fathom

@@ -1,0 +1,25 @@
+#pragma once
+// gzip/zlib and bzip2 payloads. Decompression never produces more than the caller expects, so a
+// hostile stream cannot make it allocate without bound.
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace fathom {
+
+// Inflates a gzip or zlib stream (detected from its header; concatenated gzip members are
+// joined). Stops at `maxBytes`; with `exact`, fewer bytes is an InputError ("<what>: ...").
+std::vector<uint8_t> inflateBytes(std::span<const uint8_t> compressed, uint64_t maxBytes, bool exact,
+                                  const std::string& what);
+// The same for a bzip2 stream (NRRD's bzip2 encoding).
+std::vector<uint8_t> bunzip2Bytes(std::span<const uint8_t> compressed, uint64_t maxBytes, bool exact,
+                                  const std::string& what);
+
+// Compressors for the writers: gzip members (NRRD, .nii.gz) and zlib streams (MetaImage .zraw).
+std::vector<uint8_t> gzipBytes(std::span<const uint8_t> data, const std::string& what);
+std::vector<uint8_t> zlibBytes(std::span<const uint8_t> data, const std::string& what);
+
+bool looksGzipped(std::span<const uint8_t> bytes);
+
+}  // namespace fathom

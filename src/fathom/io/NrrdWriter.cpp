@@ -1,0 +1,54 @@
+// NRRD: one attached file, float32 little-endian, gzip unless asked not to; geometry as space
+// directions and space origin so orientation survives; channels as a leading "vector" axis.
+#include <cstdio>
+#include <fstream>
+
+#include "fathom/core/Error.h"
+#include "fathom/io/Compression.h"
+#include "fathom/io/VolumeWriters.h"
+#include "fathom/io/VoxelEncoding.h"
+
+namespace fathom {
+
+std::string exactNumber(double value) {
+  char text[40];
+  std::snprintf(text, sizeof text, "%.17g", value);
+  return text;
+}
+
+void writeNrrd(const Volume& volume, const std::filesystem::path& target, const std::filesystem::path& finalPath,
+               bool compress) {
+  const Grid& grid = volume.grid();
+  const bool vector = volume.channelCount() > 1;
+  std::string header = "NRRD0004\n# Complete NRRD file format specification at:\n"
+                       "# http://teem.sourceforge.net/nrrd/format.html\ntype: float\n";
+  header += "dimension: " + std::to_string(vector ? 4 : 3) + "\n";
+  header += "space dimension: 3\nsizes:";
+  if (vector) header += " " + std::to_string(volume.channelCount());
+  for (int axis = 0; axis < 3; ++axis) header += " " + std::to_string(grid.dims[axis]);
+  header += "\nspace directions:";
+  if (vector) header += " none";
+  for (int axis = 0; axis < 3; ++axis) {
+    header += " (";
+    for (int row = 0; row < 3; ++row)
+      header += (row ? "," : "") + exactNumber(grid.direction[size_t(row * 3 + axis)] * grid.spacing[axis]);
+    header += ")";
+  }
+  header += "\nkinds:" + std::string(vector ? " vector" : "") + " domain domain domain\n";
+  header += "endian: little\nencoding: " + std::string(compress ? "gzip" : "raw") + "\n";
+  header += "space origin: (" + exactNumber(grid.origin.x) + "," + exactNumber(grid.origin.y) + "," +
+            exactNumber(grid.origin.z) + ")\n";
+  if (!grid.unit.empty())
+    header += "space units: \"" + grid.unit + "\" \"" + grid.unit + "\" \"" + grid.unit + "\"\n";
+  header += "\n";
+  std::vector<uint8_t> data = interleavedFloatBytes(volume);
+  if (compress) data = gzipBytes(data, finalPath.string());
+  std::ofstream stream(target, std::ios::binary);
+  if (!stream) throw IoError(finalPath.string() + ": cannot open for writing");
+  stream.write(header.data(), std::streamsize(header.size()));
+  stream.write(reinterpret_cast<const char*>(data.data()), std::streamsize(data.size()));
+  stream.close();
+  if (!stream) throw IoError(finalPath.string() + ": write failed (disk full?)");
+}
+
+}  // namespace fathom

@@ -1,0 +1,43 @@
+#pragma once
+// TIFF via libtiff: multi-page stacks, a folder (or glob) of 2-D slices, 8/16/32-bit integer and
+// 32/64-bit float samples, every compression libtiff decodes, strips and tiles, BigTIFF. Page
+// order and calibration come from ImageJ's ImageDescription (hyperstacks: channels, slices,
+// frames, spacing, unit), OME-XML (SizeX/Y/Z/C/T, DimensionOrder, PhysicalSize), or tifffile's
+// JSON shape. Only the first time frame is loaded; the metadata says so.
+#include <cstdint>
+#include <filesystem>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "fathom/volume/Volume.h"
+
+namespace fathom {
+
+// Stack layout described by the first page's ImageDescription.
+struct TiffStackLayout {
+  std::string source;  // "imagej", "ome", "tifffile" or "" (plain stack)
+  int64_t slices = 1, channels = 1, frames = 1;
+  // Page of (slice, channel, frame) = slice*sliceStride + channel*channelStride + frame*frameStride.
+  int64_t sliceStride = 1, channelStride = 0, frameStride = 0;
+  double spacingX = 0, spacingY = 0, spacingZ = 0;  // 0 = not given
+  std::string unit;
+};
+
+// ImageJ's "ImageJ=1.x\nimages=..\nchannels=.." description; `source` empty when it is not one.
+TiffStackLayout parseImageJDescription(std::string_view description);
+// OME-XML; `source` empty when it does not parse or describes no Pixels.
+TiffStackLayout parseOmeDescription(std::string_view description, int samplesPerPixel);
+// tifffile's {"shape": [...], "axes": "..."}; `source` empty when absent.
+TiffStackLayout parseTifffileDescription(std::string_view description, int samplesPerPixel);
+
+// One file with one or more pages.
+Volume readTiff(const std::filesystem::path& path);
+// The same from memory (for fuzzing and tests).
+Volume decodeTiff(std::span<const uint8_t> bytes, const std::string& name);
+// One slice per file (or more pages per file, concatenated), in the given order; `name` is used in
+// messages.
+Volume readTiffSlices(const std::vector<std::filesystem::path>& files, const std::string& name);
+
+}  // namespace fathom

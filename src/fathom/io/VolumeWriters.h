@@ -1,0 +1,20 @@
+#pragma once
+// The format writers behind writeVolume. Each writes float32 values (the processing type) with
+// the volume's geometry, into the temporary file writeAtomically hands it. Internal to io/.
+#include <filesystem>
+
+#include "fathom/io/VolumeIO.h"
+
+namespace fathom {
+
+void writeNrrd(const Volume& volume, const std::filesystem::path& target, const std::filesystem::path& finalPath,
+               bool compress);
+void writeMetaImage(const Volume& volume, const std::filesystem::path& target, const std::filesystem::path& finalPath,
+                    bool compress, bool overwrite);
+void writeNifti(const Volume& volume, const std::filesystem::path& target, bool compress);
+void writeTiffStack(const Volume& volume, const std::filesystem::path& target, bool compress);
+
+// "%.17g" for doubles: enough digits to read back the same value.
+std::string exactNumber(double value);
+
+}  // namespace fathom
