@@ -1,9 +1,6 @@
 #include "fathom/ops/Mean.h"
 
-#include <algorithm>
-#include <vector>
-
-#include "fathom/core/Parallel.h"
+#include "fathom/ops/LinePass.h"
 
 namespace fathom {
 
@@ -27,45 +24,22 @@ Index3 MeanFilter::radius() const {
 }
 
 void MeanFilter::compute(const ConstBlock& input, const Block& output) const {
-  // Separable: average along x, then y, then z, each pass clamping indices to the input box,
-  // which equals clamping to the volume (see Operation::compute).
-  const int64_t half = size_ / 2;
-  const Box& in = input.box;
-  const Box& out = output.box;
-  // Pass 1 (x): over out.x, in.y, in.z.
-  Box boxX{{out.lower.x, in.lower.y, in.lower.z}, {out.upper.x, in.upper.y, in.upper.z}};
-  std::vector<float> passX(size_t(boxX.voxelCount()));
-  parallelFor(in.lower.z, in.upper.z, 1, [&](int64_t z0, int64_t z1) {
-    for (int64_t z = z0; z < z1; ++z)
-      for (int64_t y = in.lower.y; y < in.upper.y; ++y)
-        for (int64_t x = out.lower.x; x < out.upper.x; ++x) {
-          double sum = 0;
-          for (int64_t d = -half; d <= half; ++d)
-            sum += input.at(std::clamp(x + d, in.lower.x, in.upper.x - 1), y, z);
-          passX[size_t(boxX.offset({x, y, z}))] = float(sum / double(size_));
+  const int64_t taps = size_;
+  const double divisor = double(size_);
+  detail::separablePasses(input, output, radius(), [&](int) {
+    return [taps, divisor](const float* const* tapRows, float* out, int64_t width) {
+      constexpr int64_t chunk = 64;
+      double sums[chunk];
+      for (int64_t start = 0; start < width; start += chunk) {
+        const int64_t count = std::min(chunk, width - start);
+        for (int64_t i = 0; i < count; ++i) sums[i] = tapRows[0][start + i];
+        for (int64_t d = 1; d < taps; ++d) {
+          const float* row = tapRows[d] + start;
+          for (int64_t i = 0; i < count; ++i) sums[i] += row[i];
         }
-  });
-  Box boxY{{out.lower.x, out.lower.y, in.lower.z}, {out.upper.x, out.upper.y, in.upper.z}};
-  std::vector<float> passY(size_t(boxY.voxelCount()));
-  parallelFor(in.lower.z, in.upper.z, 1, [&](int64_t z0, int64_t z1) {
-    for (int64_t z = z0; z < z1; ++z)
-      for (int64_t y = out.lower.y; y < out.upper.y; ++y)
-        for (int64_t x = out.lower.x; x < out.upper.x; ++x) {
-          double sum = 0;
-          for (int64_t d = -half; d <= half; ++d)
-            sum += passX[size_t(boxX.offset({x, std::clamp(y + d, in.lower.y, in.upper.y - 1), z}))];
-          passY[size_t(boxY.offset({x, y, z}))] = float(sum / double(size_));
-        }
-  });
-  parallelFor(out.lower.z, out.upper.z, 1, [&](int64_t z0, int64_t z1) {
-    for (int64_t z = z0; z < z1; ++z)
-      for (int64_t y = out.lower.y; y < out.upper.y; ++y)
-        for (int64_t x = out.lower.x; x < out.upper.x; ++x) {
-          double sum = 0;
-          for (int64_t d = -half; d <= half; ++d)
-            sum += passY[size_t(boxY.offset({x, y, std::clamp(z + d, in.lower.z, in.upper.z - 1)}))];
-          output.at(x, y, z) = float(sum / double(size_));
-        }
+        for (int64_t i = 0; i < count; ++i) out[start + i] = float(sums[i] / divisor);
+      }
+    };
   });
 }
 

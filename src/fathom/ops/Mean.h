@@ -3,7 +3,8 @@
 
 namespace fathom {
 
-// Box average over a size³ cube (separable: three 1D running sums).
+// Box average over a size³ cube, separable: three 1D averages (sums in double, each pass rounded
+// to float, as scipy.ndimage.uniform_filter does).
 class MeanFilter final : public Operation {
  public:
   static const OperationInfo& describe();

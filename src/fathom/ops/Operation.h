@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "fathom/ops/IntensityTable.h"
 #include "fathom/ops/Parameter.h"
 #include "fathom/volume/Block.h"
 #include "fathom/volume/Grid.h"
@@ -43,6 +44,10 @@ class Operation {
   // calls mapValue instead of compute.
   virtual bool isPointwise() const { return false; }
   virtual float mapValue(float value) const { return value; }
+  // A pointwise operation's mapping as a piecewise-linear table (equal to mapValue for every
+  // float input), so the engine can fold consecutive tables with IntensityTable::compose.
+  // Equalize has one only after prepare(). Non-pointwise operations return the identity.
+  virtual IntensityTable intensityTable() const { return {}; }
 
   // Operations whose result depends on statistics of the whole input (equalize) return true; the
   // engine then calls prepare() once with the whole input before any compute().

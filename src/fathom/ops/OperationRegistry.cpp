@@ -3,7 +3,19 @@
 #include <functional>
 
 #include "fathom/core/Error.h"
+#include "fathom/ops/Diffusion.h"
+#include "fathom/ops/Dilate.h"
+#include "fathom/ops/Equalize.h"
+#include "fathom/ops/Erode.h"
+#include "fathom/ops/Gaussian.h"
+#include "fathom/ops/GradientMagnitude.h"
+#include "fathom/ops/IntensityMap.h"
+#include "fathom/ops/LaplacianSharpen.h"
 #include "fathom/ops/Mean.h"
+#include "fathom/ops/Median.h"
+#include "fathom/ops/Threshold.h"
+#include "fathom/ops/Unsharp.h"
+#include "fathom/ops/Window.h"
 
 namespace fathom {
 
@@ -33,7 +45,19 @@ constexpr Entry entry() {
 // The one list of operations, in the order `fathom ops` shows them.
 const std::vector<Entry>& catalog() {
   static const std::vector<Entry> entries{
+      entry<IntensityMap>(),
+      entry<Window>(),
+      entry<Threshold>(),
+      entry<Equalize>(),
+      entry<Gaussian>(),
       entry<MeanFilter>(),
+      entry<Median>(),
+      entry<LaplacianSharpen>(),
+      entry<Unsharp>(),
+      entry<GradientMagnitude>(),
+      entry<Diffusion>(),
+      entry<Dilate>(),
+      entry<Erode>(),
   };
   return entries;
 }

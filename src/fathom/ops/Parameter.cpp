@@ -78,7 +78,7 @@ ParamSet validateParameters(const std::vector<ParamSpec>& specs, const ParamMap&
     auto found = given.find(spec.name);
     if (found == given.end()) {
       if (spec.required) throw ParameterError(context + ": parameter '" + spec.name + "' is required (" + describeRange(spec) + ")");
-      values[spec.name] = spec.defaultValue;
+      if (!spec.optional) values[spec.name] = spec.defaultValue;
       continue;
     }
     const ParamValue& value = found->second;

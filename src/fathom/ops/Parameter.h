@@ -31,6 +31,9 @@ struct ParamSpec {
   std::vector<std::string> choices;  // for Choice
   std::string unit;                  // "voxels", "intensity", "" for dimensionless
   std::string help;                  // one line
+  // No default: absent unless given (ParamSet::has tells), for mutually exclusive alternatives
+  // such as gaussian's sigma vs sigma_x/y/z. `defaultValue` then documents what absence means.
+  bool optional = false;
 };
 
 // Validated parameters of one step: every spec'd name present, each of its declared type.

@@ -1,0 +1,74 @@
+#include "fathom/ops/GradientMagnitude.h"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "fathom/core/Parallel.h"
+
+namespace fathom {
+
+const OperationInfo& GradientMagnitude::describe() {
+  static const OperationInfo info{"gradient_magnitude", OperationKind::Neighborhood,
+                                  "Sobel gradient magnitude, scaled so that a ramp of slope s gives s",
+                                  {}};
+  return info;
+}
+
+GradientMagnitude::GradientMagnitude(ParamSet params, const SourceInfo&) { params_ = std::move(params); }
+
+void GradientMagnitude::compute(const ConstBlock& input, const Block& output) const {
+  const Box& in = input.box;
+  const Box& out = output.box;
+  const int64_t inWidth = in.size().x, inHeight = in.size().y;
+  const int64_t width = out.size().x;
+  const int64_t xShift = out.lower.x - in.lower.x;  // 0 or 1
+  parallelFor(out.lower.z, out.upper.z, 1, [&](int64_t z0, int64_t z1) {
+    // Per slice: a = [1,2,1] and b = [-1,0,1] along z over the input plane; then per row the y
+    // kernels, then the x kernels on rows padded by one clamped voxel at each end.
+    std::vector<float> smoothZ(size_t(inWidth * inHeight)), deriveZ(size_t(inWidth * inHeight));
+    std::vector<float> rowSmoothY(size_t(inWidth + 2)), rowDeriveY(size_t(inWidth + 2)), rowSmoothYb(size_t(inWidth + 2));
+    for (int64_t z = z0; z < z1; ++z) {
+      const int64_t zBelow = std::max(z - 1, in.lower.z), zAbove = std::min(z + 1, in.upper.z - 1);
+      for (int64_t y = in.lower.y; y < in.upper.y; ++y) {
+        const float* below = &input.at(in.lower.x, y, zBelow);
+        const float* here = &input.at(in.lower.x, y, z);
+        const float* above = &input.at(in.lower.x, y, zAbove);
+        float* a = &smoothZ[size_t((y - in.lower.y) * inWidth)];
+        float* b = &deriveZ[size_t((y - in.lower.y) * inWidth)];
+        for (int64_t i = 0; i < inWidth; ++i) {
+          a[i] = below[i] + 2 * here[i] + above[i];
+          b[i] = above[i] - below[i];
+        }
+      }
+      for (int64_t y = out.lower.y; y < out.upper.y; ++y) {
+        auto planeRow = [&](std::vector<float>& plane, int64_t row) {
+          return plane.data() + (std::clamp(row, in.lower.y, in.upper.y - 1) - in.lower.y) * inWidth;
+        };
+        const float *aSouth = planeRow(smoothZ, y - 1), *aHere = planeRow(smoothZ, y), *aNorth = planeRow(smoothZ, y + 1);
+        const float *bSouth = planeRow(deriveZ, y - 1), *bHere = planeRow(deriveZ, y), *bNorth = planeRow(deriveZ, y + 1);
+        float* sa = rowSmoothY.data() + 1;
+        float* da = rowDeriveY.data() + 1;
+        float* sb = rowSmoothYb.data() + 1;
+        for (int64_t i = 0; i < inWidth; ++i) {
+          sa[i] = aSouth[i] + 2 * aHere[i] + aNorth[i];
+          da[i] = aNorth[i] - aSouth[i];
+          sb[i] = bSouth[i] + 2 * bHere[i] + bNorth[i];
+        }
+        // Clamp to edge along x: the padding repeats the first and last input voxel.
+        sa[-1] = sa[0], da[-1] = da[0], sb[-1] = sb[0];
+        sa[inWidth] = sa[inWidth - 1], da[inWidth] = da[inWidth - 1], sb[inWidth] = sb[inWidth - 1];
+        float* target = &output.at(out.lower.x, y, z);
+        const float *saX = sa + xShift, *daX = da + xShift, *sbX = sb + xShift;
+        for (int64_t i = 0; i < width; ++i) {
+          float gx = saX[i + 1] - saX[i - 1];
+          float gy = daX[i - 1] + 2 * daX[i] + daX[i + 1];
+          float gz = sbX[i - 1] + 2 * sbX[i] + sbX[i + 1];
+          target[i] = std::sqrt(gx * gx + gy * gy + gz * gz) * (1.0f / 32.0f);
+        }
+      }
+    }
+  });
+}
+
+}  // namespace fathom

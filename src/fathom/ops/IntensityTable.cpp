@@ -1,0 +1,96 @@
+#include "fathom/ops/IntensityTable.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "fathom/core/Error.h"
+#include "fathom/core/Parallel.h"
+
+namespace fathom {
+
+IntensityTable::IntensityTable(std::vector<Point> points) : points_(std::move(points)) {
+  if (points_.empty()) throw ParameterError("intensity table: needs at least one point");
+  for (size_t index = 0; index < points_.size(); ++index) {
+    if (!std::isfinite(points_[index][0]) || !std::isfinite(points_[index][1]))
+      throw ParameterError("intensity table: point " + std::to_string(index) + " is not finite");
+    if (index > 0 && points_[index][0] < points_[index - 1][0])
+      throw ParameterError("intensity table: 'in' values must not decrease (point " + std::to_string(index) + ")");
+  }
+  slopes_.resize(points_.size(), 0.0);
+  for (size_t index = 0; index + 1 < points_.size(); ++index) {
+    double width = points_[index + 1][0] - points_[index][0];
+    slopes_[index] = width > 0 ? (points_[index + 1][1] - points_[index][1]) / width : 0.0;
+  }
+  double span = points_.back()[0] - points_.front()[0];
+  if (points_.size() > 8 && span > 0) {
+    size_t cells = points_.size() * 4;
+    cellScale_ = double(cells) / span;
+    cellSegment_.resize(cells + 1);
+    size_t segment = 0;
+    for (size_t cell = 0; cell <= cells; ++cell) {
+      double start = points_.front()[0] + double(cell) / cellScale_;
+      while (segment + 1 < points_.size() && points_[segment + 1][0] <= start) ++segment;
+      // Rounding in `start` may overshoot by one segment; step back so the scan in segmentOf only
+      // ever moves forward.
+      cellSegment_[cell] = uint32_t(segment > 0 ? segment - 1 : 0);
+    }
+  }
+}
+
+size_t IntensityTable::segmentOf(double value) const {
+  size_t segment = 0;
+  if (!cellSegment_.empty()) {
+    auto cell = size_t((value - points_.front()[0]) * cellScale_);
+    segment = cellSegment_[std::min(cell, cellSegment_.size() - 1)];
+  }
+  while (segment + 1 < points_.size() && points_[segment + 1][0] <= value) ++segment;
+  return segment;
+}
+
+double IntensityTable::apply(double value) const {
+  if (points_.empty()) return value;
+  if (!(value >= points_.front()[0])) return std::isnan(value) ? value : points_.front()[1];
+  if (value >= points_.back()[0]) return points_.back()[1];
+  size_t segment = segmentOf(value);
+  // Written as out + (v - in) * slope so that v == in gives out exactly (jumps are exact).
+  return points_[segment][1] + (value - points_[segment][0]) * slopes_[segment];
+}
+
+void IntensityTable::apply(std::span<const float> input, std::span<float> output) const {
+  const int64_t count = int64_t(std::min(input.size(), output.size()));
+  parallelFor(0, count, 1 << 16, [&](int64_t begin, int64_t end) {
+    for (int64_t index = begin; index < end; ++index) output[size_t(index)] = apply(input[size_t(index)]);
+  });
+}
+
+IntensityTable IntensityTable::compose(const IntensityTable& first, const IntensityTable& second) {
+  if (first.isIdentity()) return second;
+  if (second.isIdentity()) return first;
+  const auto& a = first.points_;
+  const auto& b = second.points_;
+  std::vector<Point> result;
+  result.reserve(a.size() + b.size() * 2);
+  for (size_t index = 0; index < a.size(); ++index) {
+    result.push_back({a[index][0], second.apply(a[index][1])});
+    if (index + 1 == a.size() || a[index + 1][0] == a[index][0]) continue;
+    // Inside segment index, `first` is linear from y0 to y1: `second`'s breakpoints strictly
+    // between them become breakpoints of the composition, in the order the segment meets them.
+    double x0 = a[index][0], x1 = a[index + 1][0], y0 = a[index][1], y1 = a[index + 1][1];
+    if (y0 == y1) continue;
+    auto emit = [&](size_t bIndex) {
+      double level = b[bIndex][0];
+      if (level <= std::min(y0, y1) || level >= std::max(y0, y1)) return;
+      double x = x0 + (level - y0) * (x1 - x0) / (y1 - y0);
+      x = std::clamp(x, x0, x1);
+      result.push_back({x, b[bIndex][1]});
+    };
+    if (y1 > y0)
+      for (size_t bIndex = 0; bIndex < b.size(); ++bIndex) emit(bIndex);
+    else
+      for (size_t bIndex = b.size(); bIndex-- > 0;) emit(bIndex);
+  }
+  return IntensityTable(std::move(result));
+}
+
+}  // namespace fathom

@@ -1,0 +1,45 @@
+#pragma once
+// A piecewise-linear intensity -> intensity function: sorted breakpoints (in, out), linear in
+// between, constant (clamped) outside the first and last breakpoint. Every pointwise operation
+// exposes one, so the engine can fold consecutive tables into one with compose() and apply it in a
+// single pass. Breakpoints may repeat an `in` value (a jump); at a repeated value the last point
+// wins. Jumps at a float threshold are written as two adjacent floats (see Threshold), which is
+// exact for float32 inputs because no float lies between them.
+#include <array>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+namespace fathom {
+
+class IntensityTable {
+ public:
+  using Point = std::array<double, 2>;  // {in, out}
+
+  // The identity (no breakpoints).
+  IntensityTable() = default;
+  // Throws ParameterError when `points` is empty, non-finite or has decreasing 'in' values.
+  explicit IntensityTable(std::vector<Point> points);
+
+  bool isIdentity() const { return points_.empty(); }
+  const std::vector<Point>& points() const { return points_; }
+
+  double apply(double value) const;
+  float apply(float value) const { return float(apply(double(value))); }
+  // output[i] = apply(input[i]); input and output may be the same span.
+  void apply(std::span<const float> input, std::span<float> output) const;
+
+  // The table of `second` applied after `first` (second ∘ first), exact up to double rounding.
+  static IntensityTable compose(const IntensityTable& first, const IntensityTable& second);
+
+ private:
+  size_t segmentOf(double value) const;  // index i with in[i] <= value < in[i+1], for value inside
+  std::vector<Point> points_;
+  std::vector<double> slopes_;  // slope of segment i (0 for a jump)
+  // Uniform grid over [in.front, in.back] giving the first segment a cell can start in, so that
+  // tables with thousands of breakpoints (equalize) still cost O(1) per value.
+  std::vector<uint32_t> cellSegment_;
+  double cellScale_ = 0;
+};
+
+}  // namespace fathom

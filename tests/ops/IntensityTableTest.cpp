@@ -1,0 +1,87 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "fathom/core/Error.h"
+#include "fathom/ops/IntensityTable.h"
+
+namespace fathom {
+
+TEST(IntensityTable, InterpolatesLinearlyAndClampsOutside) {
+  IntensityTable table({{10, 0}, {20, 100}, {30, 50}});
+  EXPECT_DOUBLE_EQ(table.apply(-5.0), 0);
+  EXPECT_DOUBLE_EQ(table.apply(10.0), 0);
+  EXPECT_DOUBLE_EQ(table.apply(15.0), 50);
+  EXPECT_DOUBLE_EQ(table.apply(20.0), 100);
+  EXPECT_DOUBLE_EQ(table.apply(27.5), 62.5);
+  EXPECT_DOUBLE_EQ(table.apply(1e9), 50);
+}
+
+TEST(IntensityTable, RepeatedBreakpointIsAJumpWhereTheLastPointWins) {
+  IntensityTable table({{0, 0}, {5, 1}, {5, 9}, {10, 10}});
+  EXPECT_DOUBLE_EQ(table.apply(4.0), 0.8);
+  EXPECT_DOUBLE_EQ(table.apply(5.0), 9);
+  EXPECT_DOUBLE_EQ(table.apply(7.5), 9.5);
+}
+
+TEST(IntensityTable, DefaultIsIdentityAndComposeWithIdentityIsNeutral) {
+  IntensityTable identity;
+  EXPECT_TRUE(identity.isIdentity());
+  EXPECT_EQ(identity.apply(3.25f), 3.25f);
+  IntensityTable table({{0, 1}, {1, 3}});
+  EXPECT_EQ(IntensityTable::compose(identity, table).points(), table.points());
+  EXPECT_EQ(IntensityTable::compose(table, identity).points(), table.points());
+}
+
+TEST(IntensityTable, RejectsDecreasingOrEmptyPoints) {
+  EXPECT_THROW(IntensityTable({{1, 0}, {0, 1}}), ParameterError);
+  EXPECT_THROW(IntensityTable(std::vector<IntensityTable::Point>{}), ParameterError);
+  EXPECT_THROW(IntensityTable({{0, NAN}}), ParameterError);
+}
+
+// compose(a, b) must equal applying a then b, including where a is decreasing, where b has a jump,
+// and outside both tables' ranges.
+TEST(IntensityTable, ComposeEqualsSequentialApplication) {
+  IntensityTable a({{-10, 40}, {0, 0}, {5, 20}, {5, 25}, {20, 30}, {30, -5}});
+  IntensityTable b({{-2, 7}, {3, -1}, {10, 10}, {18, 18}, {18, 2}, {26, 12}});
+  IntensityTable both = IntensityTable::compose(a, b);
+  std::mt19937 generator(7);
+  std::uniform_real_distribution<double> distribution(-20, 40);
+  for (int sample = 0; sample < 20000; ++sample) {
+    double value = distribution(generator);
+    EXPECT_NEAR(both.apply(value), b.apply(a.apply(value)), 1e-9) << "at " << value;
+  }
+  for (double value : {-100.0, -10.0, 0.0, 5.0, 20.0, 30.0, 100.0})
+    EXPECT_NEAR(both.apply(value), b.apply(a.apply(value)), 1e-9) << "at " << value;
+}
+
+// Tables with thousands of breakpoints (equalize) use the cell index; it must agree with a plain
+// search everywhere, including exactly at breakpoints.
+TEST(IntensityTable, LargeTablesAgreeWithLinearSearch) {
+  std::vector<IntensityTable::Point> points;
+  std::mt19937 generator(3);
+  std::uniform_real_distribution<double> step(0.0, 2.0), level(-5, 5);
+  double in = -1000;
+  for (int index = 0; index < 3000; ++index) points.push_back({in += (index % 7 == 0 ? 0.0 : step(generator)), level(generator)});
+  IntensityTable table(points);
+  auto reference = [&](double value) {
+    if (value < points.front()[0]) return points.front()[1];
+    if (value >= points.back()[0]) return points.back()[1];
+    size_t segment = 0;
+    while (points[segment + 1][0] <= value) ++segment;
+    double width = points[segment + 1][0] - points[segment][0];
+    return points[segment][1] + (value - points[segment][0]) * (points[segment + 1][1] - points[segment][1]) / width;
+  };
+  std::uniform_real_distribution<double> anywhere(-1100, in + 100);
+  for (int sample = 0; sample < 20000; ++sample) {
+    double value = anywhere(generator);
+    EXPECT_NEAR(table.apply(value), reference(value), 1e-9);
+  }
+  for (size_t index = 0; index + 1 < points.size(); ++index) {
+    if (points[index + 1][0] == points[index][0]) continue;
+    EXPECT_NEAR(table.apply(points[index][0]), points[index][1], 1e-12) << index;
+  }
+}
+
+}  // namespace fathom
