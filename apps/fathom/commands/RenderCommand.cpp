@@ -1,19 +1,199 @@
-// Placeholder until the render command lands: it says so plainly and exits 2.
-#include <iostream>
+// fathom render IN -o OUT.png: a volume rendering of the processed field (one coloring per
+// channel), optionally a turntable of frames, with --stats as JSON.
+#include <nlohmann/json.hpp>
 
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <optional>
+
+#include "commands/CommandLine.h"
 #include "commands/Commands.h"
+#include "fathom/core/Error.h"
+#include "fathom/core/Parallel.h"
+#include "fathom/render/ColorName.h"
+#include "fathom/render/Colormap.h"
+#include "fathom/render/VolumeRenderer.h"
+#include "fathom/volume/Statistics.h"
 
 namespace fathom::app {
+namespace {
+
+struct RenderArgs {
+  InputOptions input;
+  std::string output;
+  std::vector<std::string> steps;
+  std::string transferFunction;
+  std::optional<std::string> mode, evaluation, colormap, shading, background, size, projection;
+  std::optional<double> azimuth, elevation, zoom, gradientThreshold, sampleDistance, opacityScale, fieldOfView;
+  std::vector<double> isoValues, range;
+  std::optional<int> channel;
+  bool stats = false, force = false;
+  int turntable = 0;
+  int jpegQuality = 90;
+};
+
+double secondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+std::pair<int, int> parseSize(const std::string& text) {
+  int width = 0, height = 0;
+  char separator = 0, extra = 0;
+  if (std::sscanf(text.c_str(), "%d%c%d%c", &width, &separator, &height, &extra) != 3 ||
+      (separator != 'x' && separator != 'X') || width < 1 || height < 1 || width > 16384 || height > 16384)
+    throw ParameterError("--size: '" + text + "' is not WIDTHxHEIGHT (1..16384 each), e.g. 512x512");
+  return {width, height};
+}
+
+bool isJpeg(const std::filesystem::path& path) {
+  std::string extension = path.extension().string();
+  for (char& c : extension) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return extension == ".jpg" || extension == ".jpeg";
+}
+
+std::filesystem::path framePath(const std::filesystem::path& output, int frame) {
+  char suffix[16];
+  std::snprintf(suffix, sizeof suffix, "_%03d", frame);
+  std::filesystem::path path = output;
+  path.replace_filename(output.stem().string() + suffix + output.extension().string());
+  return path;
+}
+
+int runRender(const RenderArgs& args) {
+  auto start = std::chrono::steady_clock::now();
+  if (!args.steps.empty() || !args.transferFunction.empty())
+    throw UnsupportedError("render: --step and --tf need the evaluation engine, which this build does not have yet");
+  if (args.evaluation && *args.evaluation != "reconstruct")
+    throw UnsupportedError("render: --eval " + *args.evaluation + " needs the evaluation engine, which this build does not have yet");
+  auto volume = std::make_shared<Volume>(readVolume(args.input.path, args.input.readOptions()));
+  double readSeconds = secondsSince(start);
+
+  RenderSettings settings;
+  if (args.mode) settings.mode = *args.mode;
+  if (args.azimuth) settings.view.azimuth = *args.azimuth;
+  if (args.elevation) settings.view.elevation = *args.elevation;
+  if (args.zoom) settings.view.zoom = *args.zoom;
+  if (args.fieldOfView) settings.view.fieldOfView = *args.fieldOfView;
+  if (args.projection) settings.view.perspective = *args.projection == "perspective";
+  if (args.size) std::tie(settings.view.width, settings.view.height) = parseSize(*args.size);
+  if (args.background) settings.background = parseColor(*args.background, "--background");
+  if (!args.isoValues.empty()) settings.isoValues = args.isoValues;
+  if (args.gradientThreshold) settings.gradientThreshold = *args.gradientThreshold;
+  if (args.sampleDistance) settings.sampleDistance = *args.sampleDistance;
+  if (settings.mode == "iso" && settings.isoValues.empty())
+    throw ParameterError("render: --mode iso needs --iso V[,V...]");
+
+  int channels = volume->channelCount();
+  if (args.channel && (*args.channel < 0 || *args.channel >= channels))
+    throw ParameterError("--channel " + std::to_string(*args.channel) + ": the volume has " + std::to_string(channels) +
+                         " channel(s)");
+  std::vector<RenderChannel> renderChannels;
+  for (int channel = 0; channel < channels; ++channel) {
+    RenderChannel renderChannel;
+    auto values = std::make_shared<std::vector<float>>(volume->channel(channel).begin(), volume->channel(channel).end());
+    renderChannel.field = std::make_shared<DenseField>(volume->grid(), values);
+    ColoringSettings& coloring = renderChannel.coloring;
+    coloring.colormap = args.colormap ? *args.colormap : defaultChannelColormap(channel, channels);
+    if (args.shading) coloring.shading = *args.shading == "on";
+    if (args.opacityScale) coloring.opacityScale = *args.opacityScale;
+    if (args.range.size() == 2) coloring.range = std::array<double, 2>{args.range[0], args.range[1]};
+    coloring.visible = !args.channel || *args.channel == channel;
+    renderChannels.push_back(std::move(renderChannel));
+  }
+  auto prepareStart = std::chrono::steady_clock::now();
+  VolumeRenderer renderer(std::move(renderChannels));
+  double setupSeconds = secondsSince(prepareStart);
+
+  std::filesystem::path output = args.output;
+  int frames = std::max(1, args.turntable);
+  RenderStats total;
+  double encodeSeconds = 0;
+  for (int frame = 0; frame < frames; ++frame) {
+    RenderSettings frameSettings = settings;
+    if (args.turntable > 0) frameSettings.view.azimuth = settings.view.azimuth + 360.0 * frame / frames;
+    RenderStats stats;
+    Image image = renderer.render(frameSettings, &stats);
+    total.prepareSeconds += stats.prepareSeconds;
+    total.traceSeconds += stats.traceSeconds;
+    total.rays += stats.rays;
+    total.samples += stats.samples;
+    total.skippedSamples += stats.skippedSamples;
+    total.touchedVoxels = std::max(total.touchedVoxels, stats.touchedVoxels);
+    total.totalVoxels = stats.totalVoxels;
+    auto encodeStart = std::chrono::steady_clock::now();
+    std::filesystem::path path = args.turntable > 0 ? framePath(output, frame) : output;
+    if (isJpeg(path)) writeJpeg(image, path, args.force, args.jpegQuality);
+    else writePng(image, path, args.force);
+    encodeSeconds += secondsSince(encodeStart);
+  }
+
+  if (args.stats) {
+    nlohmann::json stats;
+    stats["input"] = args.input.path;
+    stats["output"] = args.output;
+    stats["mode"] = settings.mode;
+    stats["evaluation"] = "reconstruct";
+    stats["image"] = {settings.view.width, settings.view.height};
+    stats["frames"] = frames;
+    stats["threads"] = threadCount();
+    stats["seconds"] = {{"read", readSeconds}, {"setup", setupSeconds + total.prepareSeconds}, {"trace", total.traceSeconds},
+                        {"encode", encodeSeconds}, {"total", secondsSince(start)}};
+    stats["rays"] = total.rays;
+    stats["samples"] = total.samples;
+    stats["skipped_samples"] = total.skippedSamples;
+    stats["samples_per_second"] = total.traceSeconds > 0 ? double(total.samples) / total.traceSeconds : 0.0;
+    stats["fraction_touched"] = total.touchedFraction();
+    stats["steps"] = nlohmann::json::array();
+    std::cout << stats.dump(2) << "\n";
+  }
+  return 0;
+}
+
+}  // namespace
 
 void addRenderCommand(CLI::App& app, Action& action) {
-  CLI::App* command = app.add_subcommand("render", "(not built yet)");
-  command->allow_extras();
-  command->callback([&action] {
-    action = [] {
-      std::cerr << "fathom: 'render' is not implemented yet\n";
-      return 2;
-    };
-  });
+  auto args = std::make_shared<RenderArgs>();
+  CLI::App* command = app.add_subcommand("render", "render a volume (through a transfer function) to PNG or JPEG");
+  args->input.add(*command);
+  command->add_option("-o,--output", args->output, "image to write (.png, .jpg); with --turntable, OUT_000.png ...")
+      ->required();
+  command->add_option("--step", args->steps, "a processing step, e.g. gaussian:sigma=1.5 (repeatable, in order)");
+  command->add_option("--tf", args->transferFunction, "transfer-function document (JSON)");
+  command->add_option("--mode", args->mode, "dvr, mip, minip, average, attenuated_mip, iso, boundary")
+      ->check(CLI::IsMember({"dvr", "mip", "minip", "average", "attenuated_mip", "iso", "boundary"}));
+  command->add_option("--eval", args->evaluation, "evaluation: reconstruct, integrated, hybrid")
+      ->check(CLI::IsMember({"reconstruct", "integrated", "hybrid"}));
+  command->add_option("--azimuth", args->azimuth, "camera azimuth in degrees about +z (default 30)");
+  command->add_option("--elevation", args->elevation, "camera elevation in degrees (default 20)")
+      ->check(CLI::Range(-90.0, 90.0));
+  command->add_option("--zoom", args->zoom, "zoom factor; 1 fits the volume (default 1)")->check(CLI::PositiveNumber);
+  command->add_option("--projection", args->projection, "perspective or orthographic")
+      ->check(CLI::IsMember({"perspective", "orthographic"}));
+  command->add_option("--fov", args->fieldOfView, "perspective field of view in degrees (default 30)")
+      ->check(CLI::Range(1.0, 170.0));
+  command->add_option("--size", args->size, "image size WIDTHxHEIGHT (default 512x512)");
+  command->add_option("--colormap", args->colormap, "colormap: grey, viridis, magma, inferno, plasma, cividis, ...");
+  command->add_option("--range", args->range, "intensities at the colormap's ends: LOW,HIGH")->delimiter(',')->expected(2);
+  command->add_option("--opacity-scale", args->opacityScale, "multiplies the opacity table (default 1)")
+      ->check(CLI::NonNegativeNumber);
+  command->add_option("--shading", args->shading, "gradient shading on or off")->check(CLI::IsMember({"on", "off"}));
+  command->add_option("--iso", args->isoValues, "iso mode: iso-values V[,V...]")->delimiter(',');
+  command->add_option("--gradient-threshold", args->gradientThreshold,
+                      "boundary mode: only samples whose gradient magnitude (intensity per physical unit) exceeds G")
+      ->check(CLI::NonNegativeNumber);
+  command->add_option("--background", args->background, "background color: black, white, transparent, #rrggbb");
+  command->add_option("--channel", args->channel, "render only this channel (default: all, composited)");
+  command->add_option("--sample-distance", args->sampleDistance,
+                      "distance between samples along a ray, in smallest voxel spacings (default 0.5)")
+      ->check(CLI::PositiveNumber);
+  command->add_option("--turntable", args->turntable, "write N frames around the volume (OUT_000.png ...)")
+      ->check(CLI::NonNegativeNumber);
+  command->add_option("--jpeg-quality", args->jpegQuality, "JPEG quality 1..100 (default 90)")->check(CLI::Range(1, 100));
+  command->add_flag("--stats", args->stats, "print timings and work counts as JSON");
+  command->add_flag("--force", args->force, "overwrite existing images");
+  command->callback([args, &action] { action = [args] { return runRender(*args); }; });
 }
 
 }  // namespace fathom::app

@@ -1,19 +1,76 @@
-// Placeholder until the slice command lands: it says so plainly and exits 2.
+// fathom slice IN --axis z --index K -o OUT.png: one orthogonal slice of the processed field
+// through the coloring's colormap, at the physical aspect ratio.
 #include <iostream>
 
+#include "commands/CommandLine.h"
 #include "commands/Commands.h"
+#include "fathom/core/Error.h"
+#include "fathom/render/Colormap.h"
+#include "fathom/render/SliceRenderer.h"
+#include "fathom/volume/Statistics.h"
 
 namespace fathom::app {
+namespace {
+
+struct SliceArgs {
+  InputOptions input;
+  std::string output;
+  std::string axis = "z";
+  std::optional<int64_t> index;
+  std::vector<std::string> steps;
+  std::string transferFunction;
+  std::optional<std::string> colormap, evaluation;
+  std::vector<double> range;
+  int channel = 0;
+  bool force = false;
+};
+
+int runSlice(const SliceArgs& args) {
+  if (!args.steps.empty() || !args.transferFunction.empty())
+    throw UnsupportedError("slice: --step and --tf need the evaluation engine, which this build does not have yet");
+  Volume volume = readVolume(args.input.path, args.input.readOptions());
+  if (args.channel < 0 || args.channel >= volume.channelCount())
+    throw ParameterError("--channel " + std::to_string(args.channel) + ": the volume has " +
+                         std::to_string(volume.channelCount()) + " channel(s)");
+  int axis = args.axis == "x" ? 0 : args.axis == "y" ? 1 : 2;
+  int64_t index = args.index ? *args.index : volume.dims()[axis] / 2;
+  auto values = std::make_shared<std::vector<float>>(volume.channel(args.channel).begin(), volume.channel(args.channel).end());
+  DenseField field(volume.grid(), values);
+  ColoringSettings coloring;
+  if (args.colormap) coloring.colormap = *args.colormap;
+  std::array<double, 2> range;
+  if (args.range.size() == 2) {
+    range = {args.range[0], args.range[1]};
+  } else {
+    Statistics stats = computeStatistics(field.values(), {});
+    range = {stats.min, stats.max};
+  }
+  Image image = renderSlice(field, coloring, range, axis, index);
+  std::filesystem::path output = args.output;
+  std::string extension = output.extension().string();
+  if (extension == ".jpg" || extension == ".jpeg" || extension == ".JPG") writeJpeg(image, output, args.force);
+  else writePng(image, output, args.force);
+  return 0;
+}
+
+}  // namespace
 
 void addSliceCommand(CLI::App& app, Action& action) {
-  CLI::App* command = app.add_subcommand("slice", "(not built yet)");
-  command->allow_extras();
-  command->callback([&action] {
-    action = [] {
-      std::cerr << "fathom: 'slice' is not implemented yet\n";
-      return 2;
-    };
-  });
+  auto args = std::make_shared<SliceArgs>();
+  CLI::App* command = app.add_subcommand("slice", "write one orthogonal slice of the processed volume as an image");
+  args->input.add(*command);
+  command->add_option("-o,--output", args->output, "image to write (.png, .jpg)")->required();
+  command->add_option("--axis", args->axis, "slice normal: x, y or z (default z)")->check(CLI::IsMember({"x", "y", "z"}));
+  command->add_option("--index", args->index, "slice index along the axis (default: the middle)");
+  command->add_option("--step", args->steps, "a processing step, e.g. gaussian:sigma=1.5 (repeatable, in order)");
+  command->add_option("--tf", args->transferFunction, "transfer-function document (JSON)");
+  command->add_option("--eval", args->evaluation, "evaluation: reconstruct, integrated, hybrid")
+      ->check(CLI::IsMember({"reconstruct", "integrated", "hybrid"}));
+  command->add_option("--colormap", args->colormap, "colormap (default grey)");
+  command->add_option("--range", args->range, "intensities at the colormap's ends: LOW,HIGH")->delimiter(',')->expected(2);
+  command->add_option("--channel", args->channel, "channel to show (default 0)");
+  command->add_flag("--force", args->force, "overwrite an existing image");
+  command->callback([args, &action] { action = [args] { return runSlice(*args); }; });
 }
 
 }  // namespace fathom::app

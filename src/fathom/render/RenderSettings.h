@@ -26,6 +26,7 @@ struct ColoringSettings {
   std::vector<ColorLayer> layers;              // when non-empty, replaces colormap + ramp
   bool shading = true;                         // Blinn-Phong from the processed field's gradient
   double ambient = 0.25, diffuse = 0.7, specular = 0.3, shininess = 24;
+  bool visible = true;                         // a channel can be switched off without losing its coloring
 };
 
 struct ViewSettings {
@@ -46,6 +47,9 @@ struct RenderSettings {
   std::optional<double> gradientThreshold;  // boundary mode
   bool jitter = true;
   std::optional<std::array<double, 6>> crop;  // physical box x0,x1,y0,y1,z0,z1 in index units
+  // Half-spaces kept: a*x + b*y + c*z + d >= 0 with (x, y, z) in index units.
+  std::vector<std::array<double, 4>> clipPlanes;
+  double attenuation = 0.05;  // attenuated_mip: extinction per unit of normalized intensity and smallest spacing
 };
 
 }  // namespace fathom

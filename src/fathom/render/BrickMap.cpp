@@ -1,0 +1,103 @@
+#include "fathom/render/BrickMap.h"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <limits>
+
+#include "fathom/core/Error.h"
+#include "fathom/core/Parallel.h"
+
+namespace fathom {
+
+BrickMap::BrickMap(Field& field) : field_(field), brickSize_(field.brickSize()) {
+  if (brickSize_ <= 0 || !std::has_single_bit(unsigned(brickSize_)))
+    throw Error("field brick size " + std::to_string(brickSize_) + " is not a power of two");
+  brickShift_ = std::countr_zero(unsigned(brickSize_));
+  Index3 dims = field.grid().dims;
+  counts_ = {(dims.x + brickSize_ - 1) / brickSize_, (dims.y + brickSize_ - 1) / brickSize_,
+             (dims.z + brickSize_ - 1) / brickSize_};
+  size_t count = size_t(counts_.product());
+  state_ = std::make_unique<std::atomic<uint8_t>[]>(count);
+  touched_ = std::make_unique<std::atomic<uint8_t>[]>(count);
+  for (size_t index = 0; index < count; ++index) state_[index].store(kUnknown), touched_[index].store(0);
+  minimum_ = std::make_unique<float[]>(count);
+  maximum_ = std::make_unique<float[]>(count);
+}
+
+Box BrickMap::brickBox(int64_t bx, int64_t by, int64_t bz) const {
+  Index3 lower{bx * brickSize_, by * brickSize_, bz * brickSize_};
+  return Box{lower, lower + Index3{brickSize_, brickSize_, brickSize_}}.intersected(field_.grid().bounds());
+}
+
+void BrickMap::ensure(int64_t bx, int64_t by, int64_t bz) {
+  int64_t brick = brickIndex(bx, by, bz);
+  uint8_t expected = kUnknown;
+  if (state_[size_t(brick)].load(std::memory_order_acquire) >= kEnsured) return;
+  bool claimed = state_[size_t(brick)].compare_exchange_strong(expected, kClaimed, std::memory_order_acq_rel);
+  // The field computes a brick wanted by two threads once; the thread that did not claim it
+  // still waits for it here, it only leaves the range to the claimer.
+  field_.ensure(brickBox(bx, by, bz));
+  if (claimed) {
+    state_[size_t(brick)].store(kEnsured, std::memory_order_release);
+    recordRange(bx, by, bz);
+  }
+}
+
+void BrickMap::recordRange(int64_t bx, int64_t by, int64_t bz) {
+  Box box = brickBox(bx, by, bz);
+  const Grid& grid = field_.grid();
+  const float* values = field_.values().data();
+  float low = std::numeric_limits<float>::infinity(), high = -low;
+  for (int64_t z = box.lower.z; z < box.upper.z; ++z)
+    for (int64_t y = box.lower.y; y < box.upper.y; ++y) {
+      const float* row = values + grid.index(box.lower.x, y, z);
+      for (int64_t x = 0; x < box.upper.x - box.lower.x; ++x) {
+        // NaN compares false both ways and would vanish from the range; treat it as "anything".
+        float value = std::isnan(row[x]) ? -std::numeric_limits<float>::infinity() : row[x];
+        low = std::min(low, value);
+        high = std::max(high, std::isnan(row[x]) ? std::numeric_limits<float>::infinity() : value);
+      }
+    }
+  int64_t brick = brickIndex(bx, by, bz);
+  minimum_[size_t(brick)] = low;
+  maximum_[size_t(brick)] = high;
+  state_[size_t(brick)].store(kRanged, std::memory_order_release);
+}
+
+bool BrickMap::learnComputed() {
+  std::atomic<bool> all{true};
+  parallelFor(0, brickCount(), 1, [&](int64_t begin, int64_t end) {
+    for (int64_t brick = begin; brick < end; ++brick) {
+      int64_t bx = brick % counts_.x, by = (brick / counts_.x) % counts_.y, bz = brick / (counts_.x * counts_.y);
+      if (state_[size_t(brick)].load(std::memory_order_acquire) == kRanged) continue;
+      if (!field_.isComputed({bx, by, bz})) {
+        all.store(false, std::memory_order_relaxed);
+        continue;
+      }
+      uint8_t expected = kUnknown;
+      if (state_[size_t(brick)].compare_exchange_strong(expected, kClaimed, std::memory_order_acq_rel)) {
+        field_.ensure(brickBox(bx, by, bz));  // a no-op for a computed brick; keeps the contract
+        state_[size_t(brick)].store(kEnsured, std::memory_order_release);
+        recordRange(bx, by, bz);
+      }
+    }
+  });
+  return all.load();
+}
+
+void BrickMap::clearTouched() {
+  for (int64_t brick = 0; brick < brickCount(); ++brick) touched_[size_t(brick)].store(0, std::memory_order_relaxed);
+}
+
+int64_t BrickMap::touchedVoxels() const {
+  int64_t voxels = 0;
+  for (int64_t bz = 0; bz < counts_.z; ++bz)
+    for (int64_t by = 0; by < counts_.y; ++by)
+      for (int64_t bx = 0; bx < counts_.x; ++bx)
+        if (touched_[size_t(brickIndex(bx, by, bz))].load(std::memory_order_relaxed))
+          voxels += brickBox(bx, by, bz).voxelCount();
+  return voxels;
+}
+
+}  // namespace fathom

@@ -1,0 +1,63 @@
+#pragma once
+// What the renderer knows about one field's bricks: which it has ensured, which rays touched in
+// the current frame, and each computed brick's value range (for empty-space skipping). A brick's
+// range becomes known only once the brick is computed, so in lazy (integrated) evaluation the
+// map never forces computation; it learns as rays go and helps the rest of the frame and every
+// later frame. Thread-safe: states are atomics, ranges are published by the one thread that
+// claimed the brick.
+#include <atomic>
+#include <cstdint>
+#include <memory>
+
+#include <vector>  // before Field.h, which uses std::vector without including it
+
+#include "fathom/pipeline/Field.h"
+
+namespace fathom {
+
+class BrickMap {
+ public:
+  explicit BrickMap(Field& field);
+
+  Field& field() const { return field_; }
+  int brickSize() const { return brickSize_; }
+  int brickShift() const { return brickShift_; }
+  Index3 counts() const { return counts_; }
+  int64_t brickCount() const { return counts_.product(); }
+  int64_t brickIndex(int64_t bx, int64_t by, int64_t bz) const { return (bz * counts_.y + by) * counts_.x + bx; }
+  Box brickBox(int64_t bx, int64_t by, int64_t bz) const;
+
+  // Whether the renderer may read the brick's values.
+  bool ready(int64_t brick) const { return state_[size_t(brick)].load(std::memory_order_acquire) >= kEnsured; }
+  // Calls Field::ensure for the brick, then records its value range.
+  void ensure(int64_t bx, int64_t by, int64_t bz);
+  // The brick's value range, when known.
+  bool range(int64_t brick, float& minimum, float& maximum) const {
+    if (state_[size_t(brick)].load(std::memory_order_acquire) != kRanged) return false;
+    minimum = minimum_[size_t(brick)];
+    maximum = maximum_[size_t(brick)];
+    return true;
+  }
+  // Learns the ranges of every brick the field has already computed (in parallel); returns
+  // whether all bricks are computed.
+  bool learnComputed();
+
+  void markTouched(int64_t brick) {
+    if (!touched_[size_t(brick)].load(std::memory_order_relaxed)) touched_[size_t(brick)].store(1, std::memory_order_relaxed);
+  }
+  void clearTouched();
+  int64_t touchedVoxels() const;
+
+ private:
+  static constexpr uint8_t kUnknown = 0, kClaimed = 1, kEnsured = 2, kRanged = 3;
+  void recordRange(int64_t bx, int64_t by, int64_t bz);
+
+  Field& field_;
+  int brickSize_, brickShift_;
+  Index3 counts_;
+  std::unique_ptr<std::atomic<uint8_t>[]> state_;
+  std::unique_ptr<std::atomic<uint8_t>[]> touched_;
+  std::unique_ptr<float[]> minimum_, maximum_;
+};
+
+}  // namespace fathom

@@ -1,0 +1,95 @@
+#include "fathom/render/ColorTable.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "fathom/core/Error.h"
+#include "fathom/render/Colormap.h"
+
+namespace fathom {
+namespace {
+
+// Piecewise linear through [intensity, opacity] points, constant beyond the ends.
+double interpolatePoints(const std::vector<std::array<double, 2>>& points, double value) {
+  if (value <= points.front()[0]) return points.front()[1];
+  if (value >= points.back()[0]) return points.back()[1];
+  auto upper = std::upper_bound(points.begin(), points.end(), value,
+                                [](double v, const std::array<double, 2>& point) { return v < point[0]; });
+  auto lower = upper - 1;
+  double width = (*upper)[0] - (*lower)[0];
+  if (width <= 0) return (*upper)[1];
+  double weight = (value - (*lower)[0]) / width;
+  return (*lower)[1] + ((*upper)[1] - (*lower)[1]) * weight;
+}
+
+double layerOpacity(const ColorLayer& layer, double value) {
+  if (value <= layer.low || value >= layer.high) return value == layer.center ? layer.opacity : 0.0;
+  if (value <= layer.center)
+    return layer.center > layer.low ? layer.opacity * (value - layer.low) / (layer.center - layer.low) : layer.opacity;
+  return layer.high > layer.center ? layer.opacity * (layer.high - value) / (layer.high - layer.center) : layer.opacity;
+}
+
+}  // namespace
+
+ColorTable::ColorTable(const ColoringSettings& coloring, double low, double high) {
+  if (coloring.range) {
+    low = (*coloring.range)[0];
+    high = (*coloring.range)[1];
+  }
+  if (!std::isfinite(low) || !std::isfinite(high) || high < low)
+    throw ParameterError("coloring range " + std::to_string(low) + ".." + std::to_string(high) + " is not usable");
+  if (high == low) high = low + 1;  // a constant field: any table works, this one avoids dividing by zero
+  low_ = low;
+  high_ = high;
+  scale_ = float(double(kSize - 1) / (high - low));
+  offset_ = float(-low * double(kSize - 1) / (high - low));
+
+  std::vector<std::array<double, 2>> points = coloring.opacityPoints;
+  std::sort(points.begin(), points.end(),
+            [](const std::array<double, 2>& a, const std::array<double, 2>& b) { return a[0] < b[0]; });
+  Colormap colormap = Colormap::named(coloring.colormap);
+  entries_.resize(kSize);
+  for (int index = 0; index < kSize; ++index) {
+    double t = double(index) / double(kSize - 1);
+    double value = low + t * (high - low);
+    Entry& entry = entries_[size_t(index)];
+    if (!coloring.layers.empty()) {
+      // Layers combine like stacked thin slabs: opacities multiply their transmittance, colors
+      // mix in proportion to each layer's opacity.
+      double transmittance = 1, weight = 0, r = 0, g = 0, b = 0;
+      for (const ColorLayer& layer : coloring.layers) {
+        double alpha = std::clamp(layerOpacity(layer, value), 0.0, 1.0);
+        transmittance *= 1 - alpha;
+        weight += alpha;
+        r += alpha * layer.color[0];
+        g += alpha * layer.color[1];
+        b += alpha * layer.color[2];
+      }
+      double alpha = 1 - transmittance;
+      if (weight > 0) r /= weight, g /= weight, b /= weight;
+      entry = {float(r), float(g), float(b), float(std::clamp(alpha * coloring.opacityScale, 0.0, 1.0))};
+      continue;
+    }
+    Rgb color = colormap.at(t);
+    double alpha = points.empty() ? t : interpolatePoints(points, value);
+    entry = {color.r, color.g, color.b, float(std::clamp(alpha * coloring.opacityScale, 0.0, 1.0))};
+  }
+  countOpaque();
+}
+
+ColorTable ColorTable::corrected(double ratio) const {
+  ColorTable table = *this;
+  for (Entry& entry : table.entries_)
+    entry.a = entry.a >= 1.f ? 1.f : float(1.0 - std::pow(1.0 - double(entry.a), ratio));
+  table.countOpaque();
+  return table;
+}
+
+void ColorTable::countOpaque() {
+  opaqueBefore_.assign(entries_.size() + 1, 0);
+  for (size_t index = 0; index < entries_.size(); ++index)
+    opaqueBefore_[index + 1] = opaqueBefore_[index] + (entries_[index].a > 0.f ? 1 : 0);
+}
+
+}  // namespace fathom

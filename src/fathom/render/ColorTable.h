@@ -1,0 +1,52 @@
+#pragma once
+// The coloring step as a lookup table: 4096 entries of color and opacity over an intensity range
+// (the coloring's range, or the field's). Opacity is stored per reference distance (the smallest
+// voxel spacing); corrected() turns it into opacity per sample for another sample distance.
+#include <span>
+#include <vector>
+
+#include "fathom/render/RenderSettings.h"
+
+namespace fathom {
+
+class ColorTable {
+ public:
+  static constexpr int kSize = 4096;
+  struct Entry {
+    float r, g, b, a;  // sRGB color in [0, 1], opacity in [0, 1]
+  };
+
+  // `low`/`high`: the intensities at the table's ends when the coloring has no range of its own.
+  // Throws ParameterError on an unknown colormap or an unusable range.
+  ColorTable(const ColoringSettings& coloring, double low, double high);
+
+  double low() const { return low_; }
+  double high() const { return high_; }
+  std::span<const Entry> entries() const { return entries_; }
+  // Nearest entry for an intensity, clamped at the ends; written to compile branch-free.
+  int indexOf(float value) const {
+    float position = value * scale_ + offset_;
+    position = position < 0.f ? 0.f : (position > float(kSize - 1) ? float(kSize - 1) : position);
+    return int(position + 0.5f);
+  }
+  const Entry& lookup(float value) const { return entries_[size_t(indexOf(value))]; }
+  // Intensity normalized to the table's range, unclamped.
+  float normalized(float value) const { return (value - float(low_)) / float(high_ - low_); }
+
+  // The table for samples `ratio` reference distances apart: a' = 1 - (1 - a)^ratio.
+  ColorTable corrected(double ratio) const;
+  // Whether any entry that intensities in [minimum, maximum] map to has non-zero opacity.
+  bool anyOpacity(float minimum, float maximum) const {
+    int lower = indexOf(minimum), upper = indexOf(maximum);
+    return opaqueBefore_[size_t(upper) + 1] - opaqueBefore_[size_t(lower)] > 0;
+  }
+
+ private:
+  void countOpaque();
+  double low_ = 0, high_ = 1;
+  float scale_ = 1, offset_ = 0;
+  std::vector<Entry> entries_;
+  std::vector<int> opaqueBefore_;  // number of entries with opacity > 0 before each index
+};
+
+}  // namespace fathom

@@ -1,0 +1,607 @@
+#include "fathom/render/VolumeRenderer.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <mutex>
+#include <string>
+
+#include "fathom/core/Error.h"
+#include "fathom/core/Parallel.h"
+#include "fathom/render/BrickMap.h"
+#include "fathom/render/Camera.h"
+#include "fathom/render/ColorTable.h"
+#include "fathom/render/FieldAccessor.h"
+#include "fathom/render/VectorMath.h"
+
+namespace fathom {
+
+struct VolumeRenderer::Channel {
+  RenderChannel input;
+  std::unique_ptr<BrickMap> map;
+  std::optional<std::array<double, 2>> range;
+  std::once_flag rangeOnce;
+};
+
+namespace {
+
+enum class Mode { Dvr, Mip, Minip, Average, AttenuatedMip, Iso, Boundary };
+
+Mode parseMode(const std::string& name) {
+  if (name == "dvr") return Mode::Dvr;
+  if (name == "mip") return Mode::Mip;
+  if (name == "minip") return Mode::Minip;
+  if (name == "average") return Mode::Average;
+  if (name == "attenuated_mip") return Mode::AttenuatedMip;
+  if (name == "iso") return Mode::Iso;
+  if (name == "boundary") return Mode::Boundary;
+  throw ParameterError("unknown render mode '" + name + "' (dvr, mip, minip, average, attenuated_mip, iso, boundary)");
+}
+
+constexpr int kTile = 16;
+constexpr float kOpaque = 0.99f;
+constexpr int kMaxChannels = 8;
+
+// A deterministic per-pixel offset in [0, 1): the same picture every time, no wood grain.
+float jitterOf(int x, int y) {
+  uint32_t hash = uint32_t(x) * 0x8da6b343u ^ uint32_t(y) * 0xd8163841u;
+  hash ^= hash >> 16;
+  hash *= 0x7feb352du;
+  hash ^= hash >> 15;
+  hash *= 0x846ca68bu;
+  hash ^= hash >> 16;
+  return float(hash >> 8) * (1.0f / 16777216.0f);
+}
+
+struct Lighting {
+  bool enabled;
+  float ambient, diffuse, specular, shininess;
+  float flatGradient;  // below this magnitude there is no surface to light
+};
+
+// Blinn-Phong with a headlight (light and eye along the ray, so the half vector is the light
+// direction); two-sided, since the gradient's sign depends on which side is brighter.
+inline void shade(float rgb[3], const float gradient[3], const float towardsEye[3], const Lighting& light) {
+  float magnitude = std::sqrt(gradient[0] * gradient[0] + gradient[1] * gradient[1] + gradient[2] * gradient[2]);
+  float cosine = 1;
+  if (magnitude > light.flatGradient)
+    cosine = std::fabs(gradient[0] * towardsEye[0] + gradient[1] * towardsEye[1] + gradient[2] * towardsEye[2]) /
+             magnitude;
+  float lit = light.ambient + light.diffuse * cosine;
+  float highlight = light.specular > 0 ? light.specular * std::pow(cosine, light.shininess) : 0.f;
+  for (int c = 0; c < 3; ++c) rgb[c] = rgb[c] * lit + highlight;
+}
+
+// Everything a tile needs, fixed for the frame.
+struct FrameSetup {
+  Mode mode;
+  int width, height;
+  const Camera* camera;
+  Vec3 spacing, center;  // index = physical / spacing + center
+  float step;            // sample distance, physical
+  float ratio;           // step / reference distance (the smallest spacing)
+  float boxLow[3], boxHigh[3];
+  std::vector<std::array<double, 4>> clipPlanes;
+  float inverseTwoSpacing[3];
+  bool jitter;
+  float background[4];
+  std::vector<float> isoValues;
+  std::optional<float> gradientThreshold;
+  float attenuation;
+  bool skipping;  // all channels share one brick layout
+  int brickShift;
+  Index3 brickCounts;
+  // Per visible channel:
+  int channelCount = 0;
+  BrickMap* maps[kMaxChannels];
+  const ColorTable* tables[kMaxChannels];      // corrected for the sample distance
+  const ColorTable* rawTables[kMaxChannels];   // as specified (colors; boundary opacities)
+  Lighting lighting[kMaxChannels];
+  float boundaryScale[kMaxChannels];           // gradient magnitude that means full opacity
+  float opacityScale[kMaxChannels];
+};
+
+struct TileCounters {
+  int64_t rays = 0, samples = 0, skipped = 0;
+};
+
+inline uint8_t toByte(float value) { return uint8_t(std::clamp(value, 0.f, 1.f) * 255.f + 0.5f); }
+
+class RayTracer {
+ public:
+  RayTracer(const FrameSetup& frame, TileCounters& counters) : frame_(frame), counters_(counters) {
+    for (int c = 0; c < frame.channelCount; ++c) accessors_[c].emplace(*frame.maps[c]);
+  }
+
+  // Returns premultiplied color and opacity of the volume alone (before the background).
+  void trace(int px, int py, float out[4]) {
+    out[0] = out[1] = out[2] = out[3] = 0;
+    Ray ray = frame_.camera->ray(px + 0.5, py + 0.5);
+    double origin[3], direction[3];
+    for (int axis = 0; axis < 3; ++axis) {
+      origin[axis] = ray.origin[axis] / frame_.spacing[axis] + frame_.center[axis];
+      direction[axis] = ray.direction[axis] / frame_.spacing[axis];
+    }
+    double tNear = 0, tFar = std::numeric_limits<double>::infinity();
+    for (int axis = 0; axis < 3; ++axis) {
+      if (direction[axis] == 0) {
+        if (origin[axis] < frame_.boxLow[axis] || origin[axis] > frame_.boxHigh[axis]) return;
+        continue;
+      }
+      double t0 = (frame_.boxLow[axis] - origin[axis]) / direction[axis];
+      double t1 = (frame_.boxHigh[axis] - origin[axis]) / direction[axis];
+      if (t0 > t1) std::swap(t0, t1);
+      tNear = std::max(tNear, t0);
+      tFar = std::min(tFar, t1);
+    }
+    for (const auto& plane : frame_.clipPlanes) {
+      double f0 = plane[0] * origin[0] + plane[1] * origin[1] + plane[2] * origin[2] + plane[3];
+      double f1 = plane[0] * direction[0] + plane[1] * direction[1] + plane[2] * direction[2];
+      if (f1 == 0) {
+        if (f0 < 0) return;
+      } else if (f1 > 0) {
+        tNear = std::max(tNear, -f0 / f1);
+      } else {
+        tFar = std::min(tFar, -f0 / f1);
+      }
+    }
+    if (!(tNear < tFar)) return;
+    ++counters_.rays;
+    for (int axis = 0; axis < 3; ++axis) origin_[axis] = float(origin[axis]), direction_[axis] = float(direction[axis]);
+    towardsEye_[0] = float(-ray.direction.x), towardsEye_[1] = float(-ray.direction.y), towardsEye_[2] = float(-ray.direction.z);
+    tNear_ = tNear, tFar_ = tFar;
+    offset_ = frame_.jitter ? jitterOf(px, py) : 0.f;
+    switch (frame_.mode) {
+      case Mode::Dvr: return march<Mode::Dvr>(out);
+      case Mode::Mip: return march<Mode::Mip>(out);
+      case Mode::Minip: return march<Mode::Minip>(out);
+      case Mode::Average: return march<Mode::Average>(out);
+      case Mode::AttenuatedMip: return march<Mode::AttenuatedMip>(out);
+      case Mode::Iso: return march<Mode::Iso>(out);
+      case Mode::Boundary: return march<Mode::Boundary>(out);
+    }
+  }
+
+ private:
+  // The brick region around position p that samples inside read only that brick's voxels; the
+  // ray's parameter at which it leaves the region, or -1 when p sits in the one-voxel seam
+  // between bricks (those samples are never skipped).
+  double regionExit(const float p[3], double t, int64_t& brick) const {
+    double size = double(1 << frame_.brickShift), exit = tFar_;
+    int64_t b[3];
+    for (int axis = 0; axis < 3; ++axis) {
+      int64_t count = frame_.brickCounts[axis];
+      b[axis] = std::clamp<int64_t>(int64_t(std::floor(p[axis] / size)), 0, count - 1);
+      double low = b[axis] == 0 ? -1e30 : double(b[axis]) * size;
+      double high = b[axis] == count - 1 ? 1e30 : double(b[axis] + 1) * size - 1;
+      if (p[axis] > high || p[axis] < low) return -1;
+      double d = direction_[axis];
+      if (d > 0) exit = std::min(exit, (high - origin_[axis]) / d);
+      if (d < 0) exit = std::min(exit, (low - origin_[axis]) / d);
+    }
+    brick = frame_.maps[0]->brickIndex(b[0], b[1], b[2]);
+    return std::max(exit, t);
+  }
+
+  template <Mode mode>
+  bool canSkip(int64_t brick) const {
+    if constexpr (mode == Mode::Average || mode == Mode::AttenuatedMip || mode == Mode::Boundary) return false;
+    for (int c = 0; c < frame_.channelCount; ++c) {
+      float low, high;
+      if (!frame_.maps[c]->range(brick, low, high)) return false;
+      if constexpr (mode == Mode::Dvr) {
+        if (frame_.tables[c]->anyOpacity(low, high)) return false;
+      } else if constexpr (mode == Mode::Mip) {
+        if (!(high <= best_[c])) return false;
+      } else if constexpr (mode == Mode::Minip) {
+        if (!(low >= best_[c])) return false;
+      } else if constexpr (mode == Mode::Iso) {
+        // Skip only a brick on the same side of every iso-value as the last sample, so no
+        // crossing can hide in it.
+        if (!hasPrevious_[c]) return false;
+        for (float iso : frame_.isoValues) {
+          bool below = previous_[c] < iso;
+          if (below ? !(high < iso) : !(low > iso)) return false;
+        }
+      }
+    }
+    return true;
+  }
+
+  float sampleAt(int c, const float p[3], float margin) {
+    accessors_[c]->require(p[0], p[1], p[2], margin);
+    return accessors_[c]->sample(p[0], p[1], p[2]);
+  }
+
+  void gradientAt(int c, const float p[3], float g[3]) {
+    accessors_[c]->require(p[0], p[1], p[2], 1.f);
+    accessors_[c]->gradient(p[0], p[1], p[2], frame_.inverseTwoSpacing, g);
+  }
+
+  // The refined crossing of `iso` between parameters (ta, fa) and (tb, fb), values minus iso of
+  // opposite signs: regula falsi, falling back to bisection when it stalls.
+  float refine(int c, float iso, float ta, float fa, float tb, float fb) {
+    for (int iteration = 0; iteration < 8; ++iteration) {
+      float tm = fa != fb ? ta + (tb - ta) * fa / (fa - fb) : 0.5f * (ta + tb);
+      float span = tb - ta;
+      if (!(tm > ta + 0.05f * span && tm < tb - 0.05f * span)) tm = 0.5f * (ta + tb);
+      float p[3] = {origin_[0] + direction_[0] * tm, origin_[1] + direction_[1] * tm, origin_[2] + direction_[2] * tm};
+      float fm = sampleAt(c, p, 0) - iso;
+      if (fm == 0) return tm;
+      if ((fm < 0) == (fa < 0)) ta = tm, fa = fm;
+      else tb = tm, fb = fm;
+    }
+    return fa != fb ? ta + (tb - ta) * fa / (fa - fb) : 0.5f * (ta + tb);
+  }
+
+  template <Mode mode>
+  void march(float out[4]) {
+    const int channels = frame_.channelCount;
+    const float step = frame_.step;
+    for (int c = 0; c < channels; ++c) {
+      best_[c] = mode == Mode::Minip ? std::numeric_limits<float>::infinity() : -std::numeric_limits<float>::infinity();
+      sum_[c] = 0;
+      hasPrevious_[c] = false;
+    }
+    float color[3] = {0, 0, 0}, alpha = 0;
+    int64_t count = 0;
+    float isoHitT = std::numeric_limits<float>::infinity();
+    int isoChannel = -1;
+    float isoValue = 0;
+    double exit = -std::numeric_limits<double>::infinity();
+
+    int64_t k = int64_t(std::ceil(tNear_ / step - offset_));
+    for (;; ++k) {
+      double t = (double(k) + offset_) * step;
+      if (t > tFar_) break;
+      float p[3] = {float(origin_[0] + direction_[0] * t), float(origin_[1] + direction_[1] * t),
+                    float(origin_[2] + direction_[2] * t)};
+      if (frame_.skipping && t >= exit) {
+        int64_t brick = 0;
+        exit = regionExit(p, t, brick);
+        if (exit < 0) {
+          exit = t;  // in a seam: look again at the next sample
+        } else if (canSkip<mode>(brick)) {
+          int64_t next = int64_t(std::floor(exit / step - offset_)) + 1;
+          // An iso ray resumes at the last position inside the brick, so the crossing is
+          // bracketed exactly as it would be without skipping.
+          if constexpr (mode == Mode::Iso) next -= 1;
+          if (next > k) {
+            counters_.skipped += next - k;
+            k = next - 1;
+            continue;
+          }
+        }
+      }
+      ++count;
+      if constexpr (mode == Mode::Dvr || mode == Mode::Boundary) {
+        float sampleColor[3] = {0, 0, 0}, sampleAlpha = 0, transmittance = 1, weight = 0;
+        for (int c = 0; c < channels; ++c) {
+          float value = sampleAt(c, p, 0);
+          const ColorTable::Entry& entry = frame_.tables[c]->lookup(value);
+          float a;
+          float g[3];
+          bool haveGradient = false;
+          if constexpr (mode == Mode::Dvr) {
+            a = entry.a;
+            if (a <= 0.f) continue;
+          } else {
+            gradientAt(c, p, g);
+            haveGradient = true;
+            float magnitude = std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
+            if (frame_.gradientThreshold && magnitude < *frame_.gradientThreshold) continue;
+            float base = std::min(magnitude * frame_.boundaryScale[c], 1.f) * frame_.opacityScale[c];
+            base = std::min(base, 1.f);
+            a = base >= 1.f ? 1.f : 1.f - std::pow(1.f - base, frame_.ratio);
+            if (a <= 0.f) continue;
+          }
+          float rgb[3] = {entry.r, entry.g, entry.b};
+          if (frame_.lighting[c].enabled) {
+            if (!haveGradient) gradientAt(c, p, g);
+            shade(rgb, g, towardsEye_, frame_.lighting[c]);
+          }
+          transmittance *= 1 - a;
+          weight += a;
+          for (int i = 0; i < 3; ++i) sampleColor[i] += a * rgb[i];
+        }
+        if (weight <= 0) continue;
+        sampleAlpha = 1 - transmittance;
+        float scale = (1 - alpha) * sampleAlpha / weight;
+        for (int i = 0; i < 3; ++i) color[i] += scale * sampleColor[i];
+        alpha += (1 - alpha) * sampleAlpha;
+        if (alpha >= kOpaque) break;
+      } else if constexpr (mode == Mode::Mip || mode == Mode::Minip) {
+        for (int c = 0; c < channels; ++c) {
+          float value = sampleAt(c, p, 0);
+          best_[c] = mode == Mode::Mip ? std::max(best_[c], value) : std::min(best_[c], value);
+        }
+      } else if constexpr (mode == Mode::Average) {
+        for (int c = 0; c < channels; ++c) sum_[c] += sampleAt(c, p, 0);
+      } else if constexpr (mode == Mode::AttenuatedMip) {
+        for (int c = 0; c < channels; ++c) {
+          float u = std::clamp(frame_.rawTables[c]->normalized(sampleAt(c, p, 0)), 0.f, 1.f);
+          sum_[c] += u * frame_.ratio;
+          best_[c] = std::max(best_[c], u * std::exp(-frame_.attenuation * sum_[c]));
+        }
+      } else if constexpr (mode == Mode::Iso) {
+        for (int c = 0; c < channels; ++c) {
+          float value = sampleAt(c, p, 0);
+          if (hasPrevious_[c]) {
+            for (float iso : frame_.isoValues) {
+              float fa = previous_[c] - iso, fb = value - iso;
+              if ((fa < 0) == (fb < 0) && fb != 0 && fa != 0) continue;
+              if (fa == 0 && fb == 0) continue;
+              float hit = fa == 0 ? float(previousT_[c]) : refine(c, iso, float(previousT_[c]), fa, float(t), fb);
+              if (hit < isoHitT) isoHitT = hit, isoChannel = c, isoValue = iso;
+            }
+          }
+          previous_[c] = value;
+          previousT_[c] = t;
+          hasPrevious_[c] = true;
+        }
+        if (isoChannel >= 0) break;
+      }
+    }
+    counters_.samples += count;
+
+    if constexpr (mode == Mode::Dvr || mode == Mode::Boundary) {
+      out[0] = color[0], out[1] = color[1], out[2] = color[2], out[3] = alpha;
+    } else if constexpr (mode == Mode::Iso) {
+      if (isoChannel < 0) return;
+      int c = isoChannel;
+      float p[3] = {origin_[0] + direction_[0] * isoHitT, origin_[1] + direction_[1] * isoHitT,
+                    origin_[2] + direction_[2] * isoHitT};
+      const ColorTable::Entry& entry = frame_.rawTables[c]->lookup(isoValue);
+      float rgb[3] = {entry.r, entry.g, entry.b};
+      if (frame_.lighting[c].enabled) {
+        float g[3];
+        gradientAt(c, p, g);
+        shade(rgb, g, towardsEye_, frame_.lighting[c]);
+      }
+      out[0] = rgb[0], out[1] = rgb[1], out[2] = rgb[2], out[3] = 1;
+    } else {
+      if (count == 0) return;
+      // Projections show each channel's colormap at the projected value, added across channels
+      // (Fiji's composite view).
+      for (int c = 0; c < channels; ++c) {
+        float value = best_[c];
+        if constexpr (mode == Mode::Average) value = sum_[c] / float(count);
+        if constexpr (mode == Mode::AttenuatedMip) {
+          const ColorTable& table = *frame_.rawTables[c];
+          value = float(table.low() + double(value) * (table.high() - table.low()));
+        }
+        const ColorTable::Entry& entry = frame_.rawTables[c]->lookup(value);
+        out[0] += entry.r, out[1] += entry.g, out[2] += entry.b;
+      }
+      out[3] = 1;
+    }
+  }
+
+  const FrameSetup& frame_;
+  TileCounters& counters_;
+  std::optional<FieldAccessor> accessors_[kMaxChannels];
+  float origin_[3], direction_[3], towardsEye_[3];
+  double tNear_ = 0, tFar_ = 0;
+  float offset_ = 0;
+  float best_[kMaxChannels], sum_[kMaxChannels], previous_[kMaxChannels];
+  double previousT_[kMaxChannels];
+  bool hasPrevious_[kMaxChannels];
+};
+
+double secondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+}  // namespace
+
+VolumeRenderer::VolumeRenderer(std::vector<RenderChannel> channels) {
+  if (channels.empty()) throw ParameterError("nothing to render: no channels");
+  if (channels.size() > size_t(kMaxChannels))
+    throw ParameterError("at most " + std::to_string(kMaxChannels) + " channels render together");
+  for (RenderChannel& input : channels) {
+    if (!input.field) throw ParameterError("render channel without a field");
+    const Grid& first = channels.front().field->grid();
+    if (!(input.field->grid().dims == first.dims) || !(input.field->grid().spacing == first.spacing))
+      throw ParameterError("render channels must share one grid");
+    auto channel = std::make_unique<Channel>();
+    channel->map = std::make_unique<BrickMap>(*input.field);
+    channel->input = std::move(input);
+    channels_.push_back(std::move(channel));
+  }
+}
+
+VolumeRenderer::~VolumeRenderer() = default;
+
+std::array<double, 2> VolumeRenderer::colorRange(int index) {
+  Channel& channel = *channels_.at(size_t(index));
+  std::call_once(channel.rangeOnce, [&] {
+    const ColoringSettings& coloring = channel.input.coloring;
+    float low, high;
+    if (coloring.range) {
+      channel.range = *coloring.range;
+    } else if (channel.input.field->knownRange(low, high)) {
+      channel.range = std::array<double, 2>{low, high};
+    } else if (channel.input.fallbackRange) {
+      channel.range = channel.input.fallbackRange;
+    } else {
+      Field& field = *channel.input.field;
+      field.ensure(field.grid().bounds());
+      std::span<const float> values = field.values();
+      std::mutex mutex;
+      double overallLow = std::numeric_limits<double>::infinity(), overallHigh = -overallLow;
+      parallelFor(0, int64_t(values.size()), 1 << 16, [&](int64_t begin, int64_t end) {
+        float partLow = std::numeric_limits<float>::infinity(), partHigh = -partLow;
+        for (int64_t i = begin; i < end; ++i)
+          if (std::isfinite(values[size_t(i)])) partLow = std::min(partLow, values[size_t(i)]), partHigh = std::max(partHigh, values[size_t(i)]);
+        std::lock_guard lock(mutex);
+        overallLow = std::min(overallLow, double(partLow));
+        overallHigh = std::max(overallHigh, double(partHigh));
+      });
+      if (!(overallLow <= overallHigh)) overallLow = 0, overallHigh = 1;  // nothing finite
+      channel.range = std::array<double, 2>{overallLow, overallHigh};
+    }
+  });
+  return *channel.range;
+}
+
+Image VolumeRenderer::render(const RenderSettings& settings, RenderStats* stats, const std::atomic<bool>* cancel) {
+  auto start = std::chrono::steady_clock::now();
+  FrameSetup frame;
+  frame.mode = parseMode(settings.mode);
+  const Grid& grid = channels_.front()->input.field->grid();
+  frame.width = settings.view.width;
+  frame.height = settings.view.height;
+  Vec3 extent;
+  for (int axis = 0; axis < 3; ++axis) {
+    if (!(grid.spacing[axis] > 0)) throw ParameterError("voxel spacing must be positive to render");
+    extent[axis] = double(grid.dims[axis]) * grid.spacing[axis];
+  }
+  Camera camera(settings.view, extent);
+  frame.camera = &camera;
+  frame.spacing = grid.spacing;
+  for (int axis = 0; axis < 3; ++axis) {
+    frame.center[axis] = 0.5 * double(grid.dims[axis] - 1);
+    frame.boxLow[axis] = -0.5f;
+    frame.boxHigh[axis] = float(grid.dims[axis]) - 0.5f;
+    frame.inverseTwoSpacing[axis] = float(0.5 / grid.spacing[axis]);
+  }
+  if (settings.crop) {
+    const auto& crop = *settings.crop;
+    for (int axis = 0; axis < 3; ++axis) {
+      frame.boxLow[axis] = std::max(frame.boxLow[axis], float(crop[size_t(2 * axis)]));
+      frame.boxHigh[axis] = std::min(frame.boxHigh[axis], float(crop[size_t(2 * axis + 1)]));
+    }
+  }
+  frame.clipPlanes = settings.clipPlanes;
+  double smallest = std::min({grid.spacing.x, grid.spacing.y, grid.spacing.z});
+  if (!(settings.sampleDistance > 0)) throw ParameterError("sample distance must be > 0");
+  frame.step = float(settings.sampleDistance * smallest);
+  frame.ratio = float(settings.sampleDistance);
+  frame.jitter = settings.jitter;
+  for (int i = 0; i < 4; ++i) frame.background[i] = float(std::clamp(settings.background[size_t(i)], 0.0, 1.0));
+  for (double iso : settings.isoValues) frame.isoValues.push_back(float(iso));
+  if (frame.mode == Mode::Iso && frame.isoValues.empty()) throw ParameterError("iso mode needs at least one iso-value");
+  if (settings.gradientThreshold) frame.gradientThreshold = float(*settings.gradientThreshold);
+  frame.attenuation = float(settings.attenuation);
+
+  std::vector<ColorTable> rawTables, tables;
+  std::vector<int> visible;
+  for (size_t index = 0; index < channels_.size(); ++index)
+    if (channels_[index]->input.coloring.visible) visible.push_back(int(index));
+  rawTables.reserve(visible.size());
+  tables.reserve(visible.size());
+  bool allComputed = true;
+  frame.skipping = true;
+  for (int index : visible) {
+    Channel& channel = *channels_[size_t(index)];
+    const ColoringSettings& coloring = channel.input.coloring;
+    std::array<double, 2> range = colorRange(index);
+    rawTables.emplace_back(coloring, range[0], range[1]);
+    tables.push_back(rawTables.back().corrected(frame.ratio));
+    int c = frame.channelCount++;
+    frame.maps[c] = channel.map.get();
+    frame.rawTables[c] = &rawTables.back();
+    frame.tables[c] = &tables.back();
+    double span = rawTables.back().high() - rawTables.back().low();
+    frame.lighting[c] = {coloring.shading, float(coloring.ambient), float(coloring.diffuse), float(coloring.specular),
+                         float(coloring.shininess), float(1e-6 * span / smallest)};
+    // A step across the whole range within about four voxels is a full-opacity boundary.
+    frame.boundaryScale[c] = float(4 * smallest / span);
+    frame.opacityScale[c] = float(coloring.opacityScale);
+    allComputed = channel.map->learnComputed() && allComputed;
+    channel.map->clearTouched();
+    if (channel.map->brickSize() != channels_[size_t(visible.front())]->map->brickSize()) frame.skipping = false;
+  }
+  (void)allComputed;
+  if (frame.channelCount > 0) {
+    frame.brickShift = frame.maps[0]->brickShift();
+    frame.brickCounts = frame.maps[0]->counts();
+  } else {
+    frame.skipping = false;
+  }
+  double prepareSeconds = secondsSince(start);
+
+  auto traceStart = std::chrono::steady_clock::now();
+  Image image(frame.width, frame.height);
+  int tilesX = (frame.width + kTile - 1) / kTile, tilesY = (frame.height + kTile - 1) / kTile;
+  std::atomic<int64_t> rays{0}, samples{0}, skipped{0};
+  std::atomic<bool> cancelled{false};
+  parallelFor(0, int64_t(tilesX) * tilesY, 1, [&](int64_t begin, int64_t end) {
+    TileCounters counters;
+    for (int64_t tile = begin; tile < end; ++tile) {
+      if (cancel && cancel->load(std::memory_order_relaxed)) {
+        cancelled = true;
+        return;
+      }
+      RayTracer tracer(frame, counters);
+      int x0 = int(tile % tilesX) * kTile, y0 = int(tile / tilesX) * kTile;
+      for (int y = y0; y < std::min(y0 + kTile, frame.height); ++y)
+        for (int x = x0; x < std::min(x0 + kTile, frame.width); ++x) {
+          float volume[4] = {0, 0, 0, 0};
+          if (frame.channelCount > 0) tracer.trace(x, y, volume);
+          // The volume over the background, un-premultiplied for the file.
+          const float* background = frame.background;
+          float outAlpha = volume[3] + (1 - volume[3]) * background[3];
+          uint8_t* pixel = image.pixel(x, y);
+          for (int c = 0; c < 3; ++c) {
+            float premultiplied = volume[c] + (1 - volume[3]) * background[3] * background[c];
+            pixel[c] = toByte(outAlpha > 0 ? premultiplied / outAlpha : 0.f);
+          }
+          pixel[3] = toByte(outAlpha);
+        }
+    }
+    rays += counters.rays;
+    samples += counters.samples;
+    skipped += counters.skipped;
+  });
+  if (cancelled) throw CancelledError("render cancelled");
+  if (stats) {
+    stats->prepareSeconds = prepareSeconds;
+    stats->traceSeconds = secondsSince(traceStart);
+    stats->rays = rays;
+    stats->samples = samples;
+    stats->skippedSamples = skipped;
+    stats->totalVoxels = grid.voxelCount();
+    stats->touchedVoxels = 0;
+    for (int c = 0; c < frame.channelCount; ++c)
+      stats->touchedVoxels = std::max(stats->touchedVoxels, frame.maps[c]->touchedVoxels());
+  }
+  return image;
+}
+
+Image VolumeRenderer::renderPreview(const RenderSettings& settings, int factor, RenderStats* stats,
+                                    const std::atomic<bool>* cancel) {
+  if (factor <= 1) return render(settings, stats, cancel);
+  RenderSettings coarse = settings;
+  coarse.view.width = std::max(1, settings.view.width / factor);
+  coarse.view.height = std::max(1, settings.view.height / factor);
+  Image small = render(coarse, stats, cancel);
+  // Bilinear enlargement to the requested size.
+  Image image(settings.view.width, settings.view.height);
+  double scaleX = double(small.width) / image.width, scaleY = double(small.height) / image.height;
+  for (int y = 0; y < image.height; ++y) {
+    double sy = std::clamp((y + 0.5) * scaleY - 0.5, 0.0, double(small.height - 1));
+    int y0 = int(sy), y1 = std::min(y0 + 1, small.height - 1);
+    double wy = sy - y0;
+    for (int x = 0; x < image.width; ++x) {
+      double sx = std::clamp((x + 0.5) * scaleX - 0.5, 0.0, double(small.width - 1));
+      int x0 = int(sx), x1 = std::min(x0 + 1, small.width - 1);
+      double wx = sx - x0;
+      for (int c = 0; c < 4; ++c) {
+        double top = small.pixel(x0, y0)[c] * (1 - wx) + small.pixel(x1, y0)[c] * wx;
+        double bottom = small.pixel(x0, y1)[c] * (1 - wx) + small.pixel(x1, y1)[c] * wx;
+        image.pixel(x, y)[c] = uint8_t(std::lround(top * (1 - wy) + bottom * wy));
+      }
+    }
+  }
+  return image;
+}
+
+Image renderField(std::shared_ptr<Field> field, const ColoringSettings& coloring, const RenderSettings& settings,
+                  RenderStats* stats) {
+  VolumeRenderer renderer({RenderChannel{std::move(field), coloring, std::nullopt}});
+  return renderer.render(settings, stats);
+}
+
+}  // namespace fathom

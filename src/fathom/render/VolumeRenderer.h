@@ -1,0 +1,74 @@
+#pragma once
+// The CPU ray caster. One renderer holds one or more channels (a field and its coloring each),
+// all on the same grid, and renders them composited in one pass. It keeps what it learned about
+// the fields' bricks (which are computed, their value ranges) between frames, so a turntable or
+// an interactive session skips empty space better with every frame; make a new renderer when the
+// fields change.
+//
+// Modes: dvr (front-to-back compositing, early termination at opacity 0.99), mip, minip, average,
+// attenuated_mip, iso (first crossing of any iso-value, refined, shaded), boundary (opacity from
+// the processed field's gradient magnitude, optionally only above a threshold).
+#include <array>
+#include <atomic>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include <vector>  // before Field.h, which uses std::vector without including it
+
+#include "fathom/pipeline/Field.h"
+#include "fathom/render/Image.h"
+#include "fathom/render/RenderSettings.h"
+
+namespace fathom {
+
+struct RenderChannel {
+  std::shared_ptr<Field> field;
+  ColoringSettings coloring;
+  // The intensities the colormap spans when the coloring has no range and the field does not
+  // know its own (e.g. the raw channel's range, so a lazy field need not be computed whole).
+  std::optional<std::array<double, 2>> fallbackRange;
+};
+
+struct RenderStats {
+  double prepareSeconds = 0;  // value ranges, tables
+  double traceSeconds = 0;    // casting the rays
+  int64_t rays = 0;           // rays that met the volume
+  int64_t samples = 0;        // positions sampled (all channels at once count as one)
+  int64_t skippedSamples = 0; // positions skipped in empty bricks
+  int64_t touchedVoxels = 0;  // voxels of the bricks the rays read
+  int64_t totalVoxels = 0;
+  double touchedFraction() const { return totalVoxels ? double(touchedVoxels) / double(totalVoxels) : 0; }
+};
+
+class VolumeRenderer {
+ public:
+  // Throws ParameterError if there are no channels or their grids differ.
+  explicit VolumeRenderer(std::vector<RenderChannel> channels);
+  ~VolumeRenderer();
+  VolumeRenderer(const VolumeRenderer&) = delete;
+  VolumeRenderer& operator=(const VolumeRenderer&) = delete;
+
+  // Renders settings.view.width x height. Throws ParameterError on bad settings, CancelledError
+  // when *cancel becomes true (checked per tile).
+  Image render(const RenderSettings& settings, RenderStats* stats = nullptr,
+               const std::atomic<bool>* cancel = nullptr);
+  // Renders at 1/factor of the size and scales it up: the first, fast image while a user drags.
+  Image renderPreview(const RenderSettings& settings, int factor = 4, RenderStats* stats = nullptr,
+                      const std::atomic<bool>* cancel = nullptr);
+
+  int channelCount() const { return int(channels_.size()); }
+  // The intensity range channel `index`'s colormap spans (resolved once: the coloring's range, the
+  // field's known range, the fallback, or the field's values).
+  std::array<double, 2> colorRange(int index);
+
+ private:
+  struct Channel;
+  std::vector<std::unique_ptr<Channel>> channels_;
+};
+
+// One frame of one channel, for callers that render once.
+Image renderField(std::shared_ptr<Field> field, const ColoringSettings& coloring, const RenderSettings& settings,
+                  RenderStats* stats = nullptr);
+
+}  // namespace fathom

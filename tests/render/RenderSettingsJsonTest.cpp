@@ -1,0 +1,86 @@
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <functional>
+
+#include "fathom/core/Error.h"
+#include "fathom/render/RenderSettingsJson.h"
+
+namespace fathom {
+namespace {
+
+using json = nlohmann::json;
+
+std::string errorOf(const std::function<void()>& action) {
+  try {
+    action();
+  } catch (const ParameterError& error) {
+    return error.what();
+  }
+  return "";
+}
+
+TEST(RenderSettingsJson, RejectsUnknownKeysWithTheirPath) {
+  EXPECT_EQ(errorOf([] { readColoringSettings(json{{"colormap", "viridis"}, {"shinyness", 3}}, "/coloring"); })
+                .rfind("/coloring/shinyness: unknown key", 0),
+            0u);
+  EXPECT_EQ(errorOf([] { readRenderSettings(json{{"view", {{"azimut", 3}}}}, "/render"); }).rfind("/render/view/azimut:", 0),
+            0u);
+}
+
+TEST(RenderSettingsJson, RejectsBadValuesWithTheirPath) {
+  EXPECT_EQ(errorOf([] { readColoringSettings(json{{"shininess", 0}}, "/coloring"); }), "/coloring/shininess: must be > 0");
+  EXPECT_EQ(errorOf([] { readColoringSettings(json{{"colormap", "nope"}}, "/coloring"); }).rfind("/coloring/colormap:", 0), 0u);
+  EXPECT_EQ(errorOf([] { readColoringSettings(json{{"range", {5, 1}}}, "/coloring"); }), "/coloring/range: needs low < high");
+  EXPECT_EQ(errorOf([] { readColoringSettings(json{{"opacity_points", {{0, 0}, {1, 2}}}}, "/c"); }),
+            "/c/opacity_points/1/1: must be between 0 and 1");
+  EXPECT_EQ(errorOf([] { readRenderSettings(json{{"mode", "volume"}}, "/render"); }).rfind("/render/mode: unknown mode", 0), 0u);
+  EXPECT_EQ(errorOf([] { readRenderSettings(json{{"sample_distance", -1}}, "/render"); }),
+            "/render/sample_distance: must be > 0");
+  EXPECT_EQ(errorOf([] { readRenderSettings(json{{"view", {{"width", 2.5}}}}, "/render"); }),
+            "/render/view/width: must be an integer from 1 to 16384");
+  EXPECT_EQ(errorOf([] { readRenderSettings(json{{"background", "mauve"}}, "/render"); }).rfind("/render/background:", 0), 0u);
+  EXPECT_EQ(errorOf([] { readRenderSettings(json::array(), "/render"); }), "/render: must be an object");
+}
+
+TEST(RenderSettingsJson, ReadsWhatItWrites) {
+  ColoringSettings coloring;
+  coloring.colormap = "magma";
+  coloring.range = std::array<double, 2>{10, 90};
+  coloring.opacityPoints = {{10, 0}, {90, 0.5}};
+  coloring.layers = {ColorLayer{1, 2, 3, {0.5, 0.25, 1}, 0.75}};
+  coloring.shading = false;
+  coloring.shininess = 12;
+  ColoringSettings back = readColoringSettings(toJson(coloring), "/coloring");
+  EXPECT_EQ(back.colormap, "magma");
+  EXPECT_EQ(back.range, coloring.range);
+  EXPECT_EQ(back.opacityPoints, coloring.opacityPoints);
+  ASSERT_EQ(back.layers.size(), 1u);
+  EXPECT_EQ(back.layers[0].color, coloring.layers[0].color);
+  EXPECT_FALSE(back.shading);
+  EXPECT_EQ(back.shininess, 12);
+
+  RenderSettings settings;
+  settings.mode = "iso";
+  settings.isoValues = {3, 4};
+  settings.view.azimuth = 75;
+  settings.view.perspective = false;
+  settings.view.width = 320;
+  settings.background = {1, 1, 1, 1};
+  settings.crop = std::array<double, 6>{0, 1, 0, 2, 0, 3};
+  settings.clipPlanes = {{1, 0, 0, -5}};
+  RenderSettings again = readRenderSettings(toJson(settings), "/render");
+  EXPECT_EQ(again.mode, "iso");
+  EXPECT_EQ(again.isoValues, settings.isoValues);
+  EXPECT_EQ(again.view.azimuth, 75);
+  EXPECT_FALSE(again.view.perspective);
+  EXPECT_EQ(again.view.width, 320);
+  EXPECT_EQ(again.background, settings.background);
+  EXPECT_EQ(again.crop, settings.crop);
+  EXPECT_EQ(again.clipPlanes, settings.clipPlanes);
+  EXPECT_EQ(readRenderSettings(json{{"background", "#ff8000"}}, "/r").background[1], 128.0 / 255);
+}
+
+}  // namespace
+}  // namespace fathom
