@@ -231,7 +231,12 @@ Volume assemble(const NrrdHeader& header, std::span<const uint8_t> payload, cons
                     header.type, bigEndian);
   }
   volume.metadata["format"] = "NRRD";
-  if (!header.space.empty()) volume.metadata["space"] = header.space;
+  if (!header.space.empty()) {
+    std::string space = toLower(header.space);
+    volume.metadata["space"] = space == "ras" || space == "right-anterior-superior" ? "RAS"
+                               : space == "lps" || space == "left-posterior-superior" ? "LPS"
+                                                                                      : header.space;
+  }
   for (const auto& [key, value] : header.fields)
     if (key == "content" || key == "modality" || key.rfind("kinds", 0) == 0) volume.metadata["nrrd." + key] = value;
   return volume;

@@ -23,7 +23,16 @@ void writeNrrd(const Volume& volume, const std::filesystem::path& target, const 
   std::string header = "NRRD0004\n# Complete NRRD file format specification at:\n"
                        "# http://teem.sourceforge.net/nrrd/format.html\ntype: float\n";
   header += "dimension: " + std::to_string(vector ? 4 : 3) + "\n";
-  header += "space dimension: 3\nsizes:";
+  // Name the space when the reader knew it, so RAS/LPS data keeps its meaning.
+  auto space = volume.metadata.find("space");
+  std::string spaceName = space == volume.metadata.end() ? "" : space->second;
+  if (spaceName == "RAS") spaceName = "right-anterior-superior";
+  if (spaceName == "LPS") spaceName = "left-posterior-superior";
+  bool knownSpace = spaceName == "right-anterior-superior" || spaceName == "left-posterior-superior" ||
+                    spaceName == "left-anterior-superior" || spaceName == "scanner-xyz" || spaceName == "3D-right-handed" ||
+                    spaceName == "3D-left-handed";
+  header += knownSpace ? "space: " + spaceName + "\n" : std::string("space dimension: 3\n");
+  header += "sizes:";
   if (vector) header += " " + std::to_string(volume.channelCount());
   for (int axis = 0; axis < 3; ++axis) header += " " + std::to_string(grid.dims[axis]);
   header += "\nspace directions:";

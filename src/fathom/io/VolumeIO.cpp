@@ -8,6 +8,7 @@
 #include <algorithm>
 
 #include "fathom/core/Error.h"
+#include "fathom/io/DicomReader.h"
 #include "fathom/io/FileBytes.h"
 #include "fathom/io/FormatDetection.h"
 #include "fathom/io/HeaderText.h"
@@ -16,7 +17,10 @@
 #include "fathom/io/NrrdReader.h"
 #include "fathom/io/OutputFile.h"
 #include "fathom/io/RawReader.h"
+#include "fathom/io/SlcReader.h"
 #include "fathom/io/TiffReader.h"
+#include "fathom/io/VtiReader.h"
+#include "fathom/io/VtkLegacyReader.h"
 #include "fathom/io/VolumeWriters.h"
 
 namespace fathom {
@@ -64,7 +68,7 @@ Volume readMany(const std::vector<std::filesystem::path>& files, const std::stri
     if (tiffs.empty()) throw InputError(name + ": holds no TIFF files");
     return readTiffSlices(tiffs, name);
   }
-  if (format == "dicom") throw UnsupportedError(name + ": DICOM series are not read yet");
+  if (format == "dicom") return readDicomSeries(files, name, options.series);
   throw InputError(name + ": holds no TIFF slices or DICOM files fathom can read");
 }
 
@@ -90,6 +94,10 @@ Volume readFile(const std::filesystem::path& path, const ReadOptions& options) {
   if (format == "nifti") return readNifti(path);
   if (format == "tiff") return readTiff(path);
   if (format == "raw") return readRaw(path, options);
+  if (format == "dicom") return readDicomSeries({path}, file, options.series);
+  if (format == "vtk") return readVtkLegacy(path);
+  if (format == "vti") return readVti(path);
+  if (format == "slc") return readSlc(path);
   if (std::find(kReadable.begin(), kReadable.end(), format) != kReadable.end())
     throw UnsupportedError(file + ": the " + format + " reader is not built yet");
   throw ParameterError(file + ": unknown format '" + format + "' (expected one of nrrd, metaimage, nifti, tiff, " +
@@ -106,9 +114,6 @@ Volume readVolume(const std::filesystem::path& path, const ReadOptions& options)
     auto files = listFiles(folder, path.filename().string());
     if (files.empty()) throw IoError(path.string() + ": no files match");
     return readMany(files, path.string(), options);
-  }
-  if (options.format == "dicom" || options.format == "tiff") {
-    if (options.format == "dicom") return readMany({path}, path.string(), options);
   }
   return readFile(path, options);
 }

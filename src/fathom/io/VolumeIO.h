@@ -22,6 +22,9 @@ struct ReadOptions {
   bool rawBigEndian = false;
   uint64_t rawHeaderBytes = 0;
   int rawChannels = 1;
+  // DICOM folders holding several series: the SeriesInstanceUID (or its 0-based index in the
+  // error message's list) to read; empty = the folder must hold exactly one series.
+  std::string series;
 };
 
 Volume readVolume(const std::filesystem::path& path, const ReadOptions& options = {});

@@ -1,0 +1,60 @@
+// MetaImage: .mha with the data inside (LOCAL), or .mhd plus a .raw/.zraw data file next to it;
+// float32 little-endian, zlib-compressed unless asked not to; orientation as TransformMatrix.
+#include <fstream>
+
+#include "fathom/core/Error.h"
+#include "fathom/io/Compression.h"
+#include "fathom/io/HeaderText.h"
+#include "fathom/io/OutputFile.h"
+#include "fathom/io/VolumeWriters.h"
+#include "fathom/io/VoxelEncoding.h"
+
+namespace fathom {
+namespace {
+
+void writeBytes(const std::filesystem::path& target, const std::string& header, const std::vector<uint8_t>& data,
+                const std::string& name) {
+  std::ofstream stream(target, std::ios::binary);
+  if (!stream) throw IoError(name + ": cannot open for writing");
+  stream.write(header.data(), std::streamsize(header.size()));
+  stream.write(reinterpret_cast<const char*>(data.data()), std::streamsize(data.size()));
+  stream.close();
+  if (!stream) throw IoError(name + ": write failed (disk full?)");
+}
+
+}  // namespace
+
+void writeMetaImage(const Volume& volume, const std::filesystem::path& target, const std::filesystem::path& finalPath,
+                    bool compress, bool overwrite) {
+  const Grid& grid = volume.grid();
+  std::vector<uint8_t> data = interleavedFloatBytes(volume);
+  if (compress) data = zlibBytes(data, finalPath.string());
+  bool local = toLower(finalPath.extension().string()) != ".mhd";
+  std::string header = "ObjectType = Image\nNDims = 3\nBinaryData = True\nBinaryDataByteOrderMSB = False\n";
+  header += std::string("CompressedData = ") + (compress ? "True" : "False") + "\n";
+  if (compress) header += "CompressedDataSize = " + std::to_string(data.size()) + "\n";
+  header += "TransformMatrix =";
+  for (int axis = 0; axis < 3; ++axis)
+    for (int row = 0; row < 3; ++row) header += " " + exactNumber(grid.direction[size_t(row * 3 + axis)]);
+  header += "\nOffset = " + exactNumber(grid.origin.x) + " " + exactNumber(grid.origin.y) + " " + exactNumber(grid.origin.z);
+  header += "\nCenterOfRotation = 0 0 0\nElementSpacing = " + exactNumber(grid.spacing.x) + " " +
+            exactNumber(grid.spacing.y) + " " + exactNumber(grid.spacing.z);
+  header += "\nDimSize = " + std::to_string(grid.dims.x) + " " + std::to_string(grid.dims.y) + " " +
+            std::to_string(grid.dims.z) + "\n";
+  if (volume.channelCount() > 1) header += "ElementNumberOfChannels = " + std::to_string(volume.channelCount()) + "\n";
+  header += "ElementType = MET_FLOAT\n";
+  if (local) {
+    header += "ElementDataFile = LOCAL\n";
+    writeBytes(target, header, data, finalPath.string());
+    return;
+  }
+  std::filesystem::path dataPath = finalPath;
+  dataPath.replace_extension(compress ? ".zraw" : ".raw");
+  header += "ElementDataFile = " + dataPath.filename().string() + "\n";
+  writeAtomically(dataPath, overwrite, [&](const std::filesystem::path& temporary) {
+    writeBytes(temporary, "", data, dataPath.string());
+  });
+  writeBytes(target, header, {}, finalPath.string());
+}
+
+}  // namespace fathom
