@@ -1,0 +1,137 @@
+#include "fathom/pipeline/Engine.h"
+
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "fathom/core/Error.h"
+#include "fathom/core/Parallel.h"
+#include "fathom/pipeline/EvaluationMode.h"
+#include "fathom/pipeline/TaskIsolation.h"
+
+namespace fathom {
+
+Engine::Engine(std::shared_ptr<const Volume> volume, EngineOptions options)
+    : volume_(std::move(volume)),
+      brickSize_(options.brickSize),
+      cache_(options.memoryBudget ? options.memoryBudget : defaultMemoryBudget()) {
+  if (!volume_ || volume_->channelCount() == 0) throw ParameterError("the engine needs a volume with at least one channel");
+  if (brickSize_ < 4 || (brickSize_ & (brickSize_ - 1)) != 0)
+    throw ParameterError("brick size " + std::to_string(brickSize_) + " must be a power of two >= 4");
+}
+
+void Engine::setMemoryBudget(uint64_t bytes) { cache_.setBudget(bytes ? bytes : defaultMemoryBudget()); }
+
+SourceInfo Engine::sourceInfo(int channel) {
+  if (channel < 0 || channel >= volume_->channelCount())
+    throw ParameterError("channel " + std::to_string(channel) + " does not exist (the volume has " +
+                         std::to_string(volume_->channelCount()) + ")");
+  {
+    std::lock_guard lock(mutex_);
+    if (auto found = sources_.find(channel); found != sources_.end()) return found->second;
+  }
+  auto values = volume_->channel(channel);
+  // Per-chunk ranges, combined afterwards (parallelFor is the one tasking layer).
+  const int64_t chunk = 1 << 18;
+  const int64_t chunks = (int64_t(values.size()) + chunk - 1) / chunk;
+  std::vector<std::pair<float, float>> ranges(size_t(chunks), {std::numeric_limits<float>::infinity(),
+                                                                -std::numeric_limits<float>::infinity()});
+  parallelFor(0, chunks, 1, [&](int64_t begin, int64_t end) {
+    for (int64_t part = begin; part < end; ++part) {
+      auto& local = ranges[size_t(part)];
+      for (int64_t index = part * chunk; index < std::min<int64_t>(int64_t(values.size()), (part + 1) * chunk); ++index) {
+        float value = values[size_t(index)];
+        if (!std::isfinite(value)) continue;
+        local.first = std::min(local.first, value);
+        local.second = std::max(local.second, value);
+      }
+    }
+  });
+  std::pair<float, float> range{std::numeric_limits<float>::infinity(), -std::numeric_limits<float>::infinity()};
+  for (const auto& local : ranges) range = {std::min(range.first, local.first), std::max(range.second, local.second)};
+  SourceInfo info;
+  info.grid = volume_->grid();
+  if (range.first <= range.second) {
+    info.min = range.first;
+    info.max = range.second;
+  }
+  std::lock_guard lock(mutex_);
+  sources_[channel] = info;
+  return info;
+}
+
+std::shared_ptr<StepCounters> Engine::counters(uint64_t key) {
+  std::lock_guard lock(mutex_);
+  auto& slot = counters_[key];
+  if (!slot) slot = std::make_shared<StepCounters>();
+  return slot;
+}
+
+std::shared_ptr<StepCounters> Engine::findCounters(uint64_t key) const {
+  std::lock_guard lock(mutex_);
+  auto found = counters_.find(key);
+  return found == counters_.end() ? nullptr : found->second;
+}
+
+std::shared_ptr<const std::vector<float>> Engine::findMaterialized(uint64_t key) {
+  std::lock_guard lock(mutex_);
+  auto found = materialized_.find(key);
+  if (found == materialized_.end()) return nullptr;
+  found->second.lastUse = ++clock_;
+  return found->second.values;
+}
+
+void Engine::storeMaterialized(uint64_t key, std::shared_ptr<const std::vector<float>> values) {
+  std::vector<std::shared_ptr<const std::vector<float>>> dropped;  // freed outside the lock
+  std::lock_guard lock(mutex_);
+  auto bytesOf = [](const Materialized& entry) { return entry.values->size() * sizeof(float); };
+  uint64_t limit = cache_.budget() / 2;
+  uint64_t total = values->size() * sizeof(float);
+  for (const auto& [otherKey, entry] : materialized_)
+    if (otherKey != key) total += bytesOf(entry);
+  while (total > limit) {
+    auto oldest = materialized_.end();
+    for (auto candidate = materialized_.begin(); candidate != materialized_.end(); ++candidate)
+      if (candidate->first != key && candidate->second.values.use_count() == 1 &&
+          (oldest == materialized_.end() || candidate->second.lastUse < oldest->second.lastUse))
+        oldest = candidate;
+    if (oldest == materialized_.end()) break;
+    total -= bytesOf(oldest->second);
+    if (auto counters = counters_.find(oldest->first); counters != counters_.end())
+      counters->second->bytesHeld.fetch_sub(int64_t(bytesOf(oldest->second)));
+    dropped.push_back(std::move(oldest->second.values));
+    materialized_.erase(oldest);
+  }
+  auto& slot = materialized_[key];
+  if (!slot.values) {
+    auto& counter = counters_[key];
+    if (!counter) counter = std::make_shared<StepCounters>();
+    counter->bytesHeld.fetch_add(int64_t(values->size() * sizeof(float)));
+  }
+  slot.values = std::move(values);
+  slot.lastUse = ++clock_;
+}
+
+uint64_t Engine::materializedBytes() const {
+  std::lock_guard lock(mutex_);
+  uint64_t total = 0;
+  for (const auto& [key, entry] : materialized_) total += entry.values->size() * sizeof(float);
+  return total;
+}
+
+OperationPtr Engine::prepared(uint64_t key, const std::function<OperationPtr()>& make) {
+  std::shared_ptr<Prepared> slot;
+  {
+    std::lock_guard lock(mutex_);
+    auto& found = prepared_[key];
+    if (!found) found = std::make_shared<Prepared>();
+    slot = found;
+  }
+  // Isolated (TaskIsolation.h): while `make` waits for its own parallel work this thread must not
+  // pick up a task that waits for this same once_flag, and `make` must not be cut short.
+  std::call_once(slot->once, [&] { detail::runIsolated([&] { slot->op = make(); }); });
+  return slot->op;
+}
+
+}  // namespace fathom

@@ -1,0 +1,214 @@
+#include "fathom/pipeline/Session.h"
+
+#include "fathom/core/Error.h"
+#include "fathom/ops/OperationRegistry.h"
+
+namespace fathom {
+
+Session::Session(std::shared_ptr<const Volume> volume, TransferFunction transferFunction, SessionOptions options)
+    : engine_(std::make_shared<Engine>(std::move(volume), EngineOptions{options.memoryBudget, options.brickSize})),
+      transferFunction_(std::move(transferFunction)),
+      options_(options) {
+  for (const auto& settings : transferFunction_.channels)
+    if (settings.channel >= engine_->volume().channelCount())
+      throw ParameterError("/channels: channel " + std::to_string(settings.channel) + " does not exist (the volume has " +
+                           std::to_string(engine_->volume().channelCount()) + ")");
+}
+
+TransferFunction Session::transferFunction() const {
+  std::lock_guard lock(mutex_);
+  return transferFunction_;
+}
+
+EvaluationMode Session::mode() const {
+  std::lock_guard lock(mutex_);
+  return options_.mode;
+}
+
+void Session::supersede() {
+  generation_->fetch_add(1);
+  evaluations_.clear();
+  fields_.clear();
+}
+
+std::vector<TransferStep>& Session::editableSteps(int channel) {
+  return channel < 0 ? transferFunction_.steps : transferFunction_.mutableStepsFor(channel);
+}
+
+void Session::setTransferFunction(TransferFunction transferFunction) {
+  for (size_t index = 0; index < transferFunction.steps.size(); ++index)
+    validateStep(transferFunction.steps[index], "/steps/" + std::to_string(index));
+  std::lock_guard lock(mutex_);
+  transferFunction_ = std::move(transferFunction);
+  supersede();
+}
+
+void Session::setSteps(std::vector<TransferStep> steps, int channel) {
+  for (size_t index = 0; index < steps.size(); ++index) validateStep(steps[index], "/steps/" + std::to_string(index));
+  std::lock_guard lock(mutex_);
+  editableSteps(channel) = std::move(steps);
+  // Document groups refer to step indices; a new step list makes them meaningless.
+  if (channel < 0) transferFunction_.groups.clear();
+  supersede();
+}
+
+void Session::setStepParameter(size_t step, const std::string& name, ParamValue value, int channel) {
+  std::lock_guard lock(mutex_);
+  auto& steps = editableSteps(channel);
+  if (step >= steps.size())
+    throw ParameterError("/steps/" + std::to_string(step) + ": no such step (the chain has " +
+                         std::to_string(steps.size()) + ")");
+  TransferStep edited = steps[step];
+  edited.params[name] = std::move(value);
+  validateStep(edited, "/steps/" + std::to_string(step));
+  if (edited == steps[step]) return;  // nothing changed: keep the current evaluation
+  steps[step] = std::move(edited);
+  supersede();
+}
+
+void Session::setStepEnabled(size_t step, bool enabled, int channel) {
+  std::lock_guard lock(mutex_);
+  auto& steps = editableSteps(channel);
+  if (step >= steps.size()) throw ParameterError("/steps/" + std::to_string(step) + ": no such step");
+  if (steps[step].enabled == enabled) return;
+  steps[step].enabled = enabled;
+  supersede();
+}
+
+void Session::setMode(EvaluationMode mode) {
+  std::lock_guard lock(mutex_);
+  if (options_.mode == mode) return;
+  options_.mode = mode;
+  supersede();
+}
+
+void Session::setMemoryBudget(uint64_t bytes) { engine_->setMemoryBudget(bytes); }
+
+void Session::setExpectedFraction(double fraction) {
+  std::lock_guard lock(mutex_);
+  options_.expectedFraction = fraction;
+  if (options_.mode == EvaluationMode::Hybrid) supersede();
+}
+
+void Session::cancel() {
+  std::lock_guard lock(mutex_);
+  supersede();
+}
+
+std::shared_ptr<const Evaluation> Session::evaluation(int channel) {
+  if (channel < 0 || channel >= engine_->volume().channelCount())
+    throw ParameterError("channel " + std::to_string(channel) + " does not exist (the volume has " +
+                         std::to_string(engine_->volume().channelCount()) + ")");
+  EvaluationRequest request;
+  uint64_t generation = 0;
+  {
+    std::lock_guard lock(mutex_);
+    if (auto found = evaluations_.find(channel); found != evaluations_.end()) return found->second;
+    generation = generation_->load();
+    request.channel = channel;
+    request.steps = transferFunction_.stepsFor(channel);
+    request.mode = options_.mode;
+    bool ownSteps = &transferFunction_.stepsFor(channel) != &transferFunction_.steps;
+    if (!ownSteps) request.groups = transferFunction_.groups;
+    request.expectedFraction = options_.expectedFraction;
+    request.token = CancelToken(generation_, generation);
+  }
+  // Built without the lock: materializing groups may take long, and an edit meanwhile cancels it.
+  auto built = Evaluation::build(engine_, request);
+  std::lock_guard lock(mutex_);
+  if (generation_->load() != generation) throw CancelledError("the transfer function changed while it was being planned");
+  auto& slot = evaluations_[channel];
+  if (!slot) slot = built;
+  return slot;
+}
+
+std::shared_ptr<Field> Session::field(int channel) {
+  auto current = evaluation(channel);
+  {
+    std::lock_guard lock(mutex_);
+    if (auto found = fields_.find(channel); found != fields_.end()) return found->second;
+  }
+  auto made = current->field();
+  std::lock_guard lock(mutex_);
+  if (evaluations_.count(channel) == 0 || evaluations_[channel] != current) return made;  // superseded meanwhile
+  auto& slot = fields_[channel];
+  if (!slot) slot = made;
+  return slot;
+}
+
+void Session::evaluate(const Box& region, std::span<float> out, int channel) { evaluation(channel)->evaluate(region, out); }
+
+SessionStats Session::stats(int channel) const {
+  SessionStats stats;
+  std::shared_ptr<const Evaluation> current;
+  std::vector<TransferStep> steps;
+  {
+    std::lock_guard lock(mutex_);
+    stats.mode = std::string(toString(options_.mode));
+    if (auto found = evaluations_.find(channel); found != evaluations_.end()) current = found->second;
+    steps = transferFunction_.stepsFor(channel);
+  }
+  stats.channel = channel;
+  stats.memoryBudget = engine_->memoryBudget();
+  stats.bytesHeld = engine_->cache().bytesHeld() + engine_->materializedBytes();
+  stats.cachedBricks = engine_->cache().entryCount();
+  stats.evictions = engine_->cache().evictions();
+  std::vector<StepPlan> plan;
+  if (current) {
+    plan = current->steps();
+  } else {
+    // Not evaluated yet: the keys alone, so counters of earlier evaluations still show.
+    SourceInfo source = engine_->sourceInfo(channel);
+    uint64_t key = sourceKey(channel);
+    for (size_t index = 0; index < steps.size(); ++index) {
+      StepPlan entry{int(index), steps[index].op, steps[index].enabled, 0, steps[index].enabled ? "pending" : "disabled"};
+      if (steps[index].enabled) {
+        auto op = createOperation(steps[index].op, steps[index].params, source, "/steps/" + std::to_string(index));
+        key = chainKey(key, *op);
+        entry.key = key;
+      }
+      plan.push_back(entry);
+    }
+  }
+  for (const auto& entry : plan) {
+    StepStats step;
+    step.step = entry.step;
+    step.op = entry.op;
+    step.enabled = entry.enabled;
+    step.evaluation = entry.evaluation;
+    if (auto counters = entry.enabled ? engine_->findCounters(entry.key) : nullptr) {
+      step.bricksComputed = counters->bricksComputed.load();
+      step.voxelsComputed = counters->voxelsComputed.load();
+      step.cacheHits = counters->cacheHits.load();
+      step.cacheMisses = counters->cacheMisses.load();
+      step.bytesHeld = counters->bytesHeld.load();
+      step.seconds = double(counters->nanoseconds.load()) * 1e-9;
+    }
+    stats.steps.push_back(step);
+  }
+  return stats;
+}
+
+nlohmann::json toJson(const SessionStats& stats) {
+  nlohmann::json steps = nlohmann::json::array();
+  for (const auto& step : stats.steps)
+    steps.push_back({{"step", step.step},
+                     {"op", step.op},
+                     {"enabled", step.enabled},
+                     {"evaluation", step.evaluation},
+                     {"bricks_computed", step.bricksComputed},
+                     {"voxels_computed", step.voxelsComputed},
+                     {"cache_hits", step.cacheHits},
+                     {"cache_misses", step.cacheMisses},
+                     {"bytes_held", step.bytesHeld},
+                     {"seconds", step.seconds}});
+  return {{"mode", stats.mode},
+          {"channel", stats.channel},
+          {"memory_budget", stats.memoryBudget},
+          {"bytes_held", stats.bytesHeld},
+          {"cached_bricks", stats.cachedBricks},
+          {"evictions", stats.evictions},
+          {"steps", steps}};
+}
+
+}  // namespace fathom

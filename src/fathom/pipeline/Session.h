@@ -1,0 +1,81 @@
+#pragma once
+// An exploration session: one volume, one transfer function, the caches, and the evaluation mode.
+// Front ends (the command, the renderer, later the browser UI) edit parameters and ask for fields
+// or regions; the session keeps whatever unchanged upstream steps computed.
+//
+//   Session session(volume, readTransferFunction("tf.json"), {.mode = EvaluationMode::Integrated});
+//   auto field = session.field(0);          // LazyField (integrated/hybrid) or DenseField
+//   field->ensure(box);                     // compute what the renderer needs
+//   session.setStepParameter(2, "strength", 0.8);   // steps 0..1 stay cached
+//   field = session.field(0);               // the new chain; the old field's work is cancelled
+//
+// Thread safety: every method may be called from any thread. Edits supersede earlier requests:
+// an evaluation of an older chain stops at its next brick with CancelledError, keeping the bricks
+// it finished (an unchanged prefix of the chain shares them with the new request).
+#include <atomic>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <span>
+
+#include "fathom/pipeline/Evaluation.h"
+#include "fathom/pipeline/StepCounters.h"
+#include "fathom/pipeline/TransferFunction.h"
+
+namespace fathom {
+
+struct SessionOptions {
+  EvaluationMode mode = EvaluationMode::Integrated;
+  uint64_t memoryBudget = 0;       // bytes for all caches; 0 = defaultMemoryBudget()
+  int brickSize = 32;
+  double expectedFraction = 0.25;  // hybrid cost model: fraction of the output the consumer reads
+};
+
+class Session {
+ public:
+  Session(std::shared_ptr<const Volume> volume, TransferFunction transferFunction = {}, SessionOptions options = {});
+
+  const Volume& volume() const { return engine_->volume(); }
+  TransferFunction transferFunction() const;
+  EvaluationMode mode() const;
+  const std::shared_ptr<Engine>& engine() const { return engine_; }
+
+  // Edits. Each is validated first (ParameterError with the JSON path, nothing changed on error)
+  // and supersedes earlier requests. `channel` -1 edits the document's steps; a channel index edits
+  // that channel's own step list when it has one (the document's otherwise).
+  void setTransferFunction(TransferFunction transferFunction);
+  void setSteps(std::vector<TransferStep> steps, int channel = -1);
+  void setStepParameter(size_t step, const std::string& name, ParamValue value, int channel = -1);
+  void setStepEnabled(size_t step, bool enabled, int channel = -1);
+  void setMode(EvaluationMode mode);
+  void setMemoryBudget(uint64_t bytes);
+  void setExpectedFraction(double fraction);
+  // Supersedes every request in flight without changing anything.
+  void cancel();
+
+  // The current chain of `channel`, planned for the current mode (built once per edit).
+  std::shared_ptr<const Evaluation> evaluation(int channel = 0);
+  // What the renderer samples (see Field.h / LazyField.h); the same object until the next edit.
+  std::shared_ptr<Field> field(int channel = 0);
+  // The chain's output over `region` into `out` (x fastest).
+  void evaluate(const Box& region, std::span<float> out, int channel = 0);
+
+  // Counters of the current chain of `channel`, per document step (see StepCounters.h).
+  SessionStats stats(int channel = 0) const;
+
+ private:
+  void supersede();  // with mutex_ held
+  std::vector<TransferStep>& editableSteps(int channel);
+
+  std::shared_ptr<Engine> engine_;
+  mutable std::mutex mutex_;  // guards everything below; never held while computing
+  TransferFunction transferFunction_;
+  SessionOptions options_;
+  std::shared_ptr<std::atomic<uint64_t>> generation_ = std::make_shared<std::atomic<uint64_t>>(0);
+  std::map<int, std::shared_ptr<const Evaluation>> evaluations_;
+  std::map<int, std::shared_ptr<Field>> fields_;
+};
+
+nlohmann::json toJson(const SessionStats& stats);
+
+}  // namespace fathom

@@ -1,0 +1,151 @@
+// The command line's compact step syntax: NAME[:key=value,...].
+#include <cmath>
+#include <sstream>
+
+#include "fathom/core/Error.h"
+#include "fathom/ops/OperationRegistry.h"
+#include "fathom/pipeline/TransferFunction.h"
+
+namespace fathom {
+
+namespace {
+
+std::string trim(std::string_view text) {
+  size_t begin = text.find_first_not_of(" \t");
+  size_t end = text.find_last_not_of(" \t");
+  return begin == std::string_view::npos ? std::string() : std::string(text.substr(begin, end - begin + 1));
+}
+
+// Splits on commas that are not inside brackets, so points=[[0,0],[100,1]] stays one value.
+std::vector<std::string> splitAssignments(std::string_view text, const std::string& context) {
+  std::vector<std::string> parts;
+  int depth = 0;
+  size_t start = 0;
+  for (size_t index = 0; index <= text.size(); ++index) {
+    char c = index < text.size() ? text[index] : ',';
+    if (c == '[') ++depth;
+    if (c == ']' && --depth < 0) throw ParameterError(context + ": unbalanced ']'");
+    if (c == ',' && depth == 0) {
+      parts.push_back(trim(text.substr(start, index - start)));
+      start = index + 1;
+    }
+  }
+  if (depth != 0) throw ParameterError(context + ": unbalanced '['");
+  return parts;
+}
+
+bool parseDouble(const std::string& text, double& value) {
+  if (text.empty()) return false;
+  std::istringstream stream(text);
+  stream.imbue(std::locale::classic());
+  stream >> value;
+  return stream && stream.peek() == std::char_traits<char>::eof();
+}
+
+ControlPoints parsePoints(const std::string& text, const std::string& context) {
+  ControlPoints points;
+  if (!text.empty() && text.front() == '[') {
+    nlohmann::json parsed;
+    try {
+      parsed = nlohmann::json::parse(text);
+    } catch (const nlohmann::json::parse_error&) {
+      throw ParameterError(context + ": '" + text + "' is not a list like [[0,0],[100,1]]");
+    }
+    if (!parsed.is_array()) throw ParameterError(context + ": expected a list like [[0,0],[100,1]]");
+    for (const auto& point : parsed) {
+      if (!point.is_array() || point.size() != 2 || !point[0].is_number() || !point[1].is_number())
+        throw ParameterError(context + ": each point must be a pair [in, out] of numbers");
+      points.push_back({point[0].get<double>(), point[1].get<double>()});
+    }
+    return points;
+  }
+  // in:out;in:out
+  std::stringstream stream(text);
+  std::string pair;
+  while (std::getline(stream, pair, ';')) {
+    auto colon = pair.find(':');
+    double in = 0, out = 0;
+    if (colon == std::string::npos || !parseDouble(trim(pair.substr(0, colon)), in) ||
+        !parseDouble(trim(pair.substr(colon + 1)), out))
+      throw ParameterError(context + ": '" + pair + "' is not a point IN:OUT (points are written 0:0;100:1)");
+    points.push_back({in, out});
+  }
+  return points;
+}
+
+ParamValue parseValue(const ParamSpec& spec, const std::string& text, const std::string& context) {
+  switch (spec.type) {
+    case ParamType::Number:
+    case ParamType::Integer: {
+      double value = 0;
+      if (!parseDouble(text, value)) throw ParameterError(context + ": '" + text + "' is not a number");
+      return value;
+    }
+    case ParamType::Boolean:
+      if (text == "true" || text == "1" || text == "yes" || text == "on") return true;
+      if (text == "false" || text == "0" || text == "no" || text == "off") return false;
+      throw ParameterError(context + ": '" + text + "' is not true or false");
+    case ParamType::Choice: return text;
+    case ParamType::Points: return parsePoints(text, context);
+  }
+  return text;
+}
+
+}  // namespace
+
+TransferStep parseStepArgument(std::string_view argument) {
+  const std::string whole = "--step '" + std::string(argument) + "'";
+  auto colon = argument.find(':');
+  TransferStep step;
+  step.op = trim(argument.substr(0, colon));
+  if (step.op.empty()) throw ParameterError(whole + ": missing the operation name (e.g. gaussian:sigma=1.5)");
+  const OperationInfo* info = findOperation(step.op);
+  if (!info) {
+    std::string names;
+    for (const auto* candidate : allOperations()) names += (names.empty() ? "" : ", ") + candidate->name;
+    throw ParameterError(whole + ": unknown operation '" + step.op + "' (known: " + names + ")");
+  }
+  if (colon != std::string_view::npos) {
+    for (const std::string& assignment : splitAssignments(argument.substr(colon + 1), whole)) {
+      if (assignment.empty()) continue;
+      auto equals = assignment.find('=');
+      if (equals == std::string::npos)
+        throw ParameterError(whole + ": '" + assignment + "' is not key=value");
+      std::string name = trim(assignment.substr(0, equals));
+      std::string text = trim(assignment.substr(equals + 1));
+      const ParamSpec* spec = nullptr;
+      for (const auto& candidate : info->params)
+        if (candidate.name == name) spec = &candidate;
+      std::string context = whole + ": " + name;
+      if (name == "enabled") {
+        step.enabled = std::get<bool>(parseValue(ParamSpec{.name = "enabled", .type = ParamType::Boolean}, text, context));
+        continue;
+      }
+      if (!spec) {
+        std::string names;
+        for (const auto& candidate : info->params) names += (names.empty() ? "" : ", ") + candidate.name;
+        throw ParameterError(whole + ": unknown parameter '" + name + "' of " + step.op +
+                             (names.empty() ? " (it takes none)" : " (expected " + names + ")"));
+      }
+      if (step.params.count(name)) throw ParameterError(context + ": given twice");
+      step.params[name] = parseValue(*spec, text, context);
+    }
+  }
+  validateStep(step, whole);
+  return step;
+}
+
+std::string formatStep(const TransferStep& step) {
+  std::string text = step.op;
+  char separator = ':';
+  for (const auto& [name, value] : step.params) {
+    text += separator;
+    separator = ',';
+    const auto* choiceName = std::get_if<std::string>(&value);
+    text += name + "=" + (choiceName ? *choiceName : toJson(value).dump());
+  }
+  if (!step.enabled) text += std::string(1, separator) + "enabled=false";
+  return text;
+}
+
+}  // namespace fathom
