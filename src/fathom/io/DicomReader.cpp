@@ -220,6 +220,15 @@ Volume readDicomSeries(const std::vector<std::filesystem::path>& files, const st
                        std::string(toString(type)));
     }
     uint64_t expected = payloadBytes({width, height, frames}, samples, type, file);
+    // GDCM reads a cut-off file without complaint; native (unencapsulated) pixel data must hold
+    // every byte the dimensions promise.
+    if (!image.GetTransferSyntax().IsEncapsulated()) {
+      const gdcm::DataSet& dataSet = reader.GetFile().GetDataSet();
+      const gdcm::Tag pixelTag(0x7fe0, 0x0010);
+      const gdcm::ByteValue* pixels = dataSet.FindDataElement(pixelTag) ? dataSet.GetDataElement(pixelTag).GetByteValue() : nullptr;
+      requirePayload(pixels ? uint64_t(pixels->GetLength()) : 0, expected, file);
+      requirePayload(fileSizeOf(slices[index].path), expected, file);
+    }
     uint64_t length = image.GetBufferLength();
     requirePayload(length, expected, file);
     checkAllocation(length, file);

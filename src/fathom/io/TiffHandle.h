@@ -28,6 +28,7 @@ class TiffHandle {
   // "<name>: <what>: <libtiff's first error>" — for exceptions after a failed call.
   std::string describeFailure(const std::string& what) const;
   const std::string& warnings() const { return warnings_; }
+  bool hasErrors() const { return !errors_.empty(); }
   void clearErrors() { errors_.clear(); }
 
  private:

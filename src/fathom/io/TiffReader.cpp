@@ -181,6 +181,8 @@ std::vector<tdir_t> mainPages(TiffHandle& handle, uint64_t limit) {
     ++directory;
     if (pages.size() > limit) throw InputError(handle.name() + ": TIFF has more pages than fit in memory");
   } while (TIFFReadDirectory(tiff));
+  // libtiff stops at a directory it cannot read and reports it only through the handler.
+  if (handle.hasErrors()) throw InputError(handle.describeFailure("damaged or truncated TIFF (page " + std::to_string(directory) + ")"));
   return pages;
 }
 

@@ -1,0 +1,165 @@
+// Bad input: each case must throw one of fathom's input errors whose message names the file,
+// never crash, hang or allocate what the header claims without checking.
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "IoTestSupport.h"
+#include "TestData.h"
+#include "fathom/core/Error.h"
+#include "fathom/io/Compression.h"
+#include "fathom/io/Endian.h"
+#include "fathom/io/VolumeIO.h"
+
+namespace fathom {
+namespace {
+
+using test::concat;
+using test::rampBytes;
+using test::writeBytes;
+using test::writeText;
+
+// Throws an Error subclass other than the internal ones, whose message starts with the file path.
+void expectInputFailure(const std::filesystem::path& path, const ReadOptions& options = {}) {
+  try {
+    readVolume(path, options);
+    ADD_FAILURE() << path << ": read without error";
+  } catch (const InputError& error) {
+    EXPECT_EQ(std::string(error.what()).rfind(path.string(), 0), 0u) << error.what();
+  } catch (const IoError& error) {
+    EXPECT_EQ(std::string(error.what()).rfind(path.string(), 0), 0u) << error.what();
+  } catch (const OutOfMemoryError& error) {
+    EXPECT_EQ(std::string(error.what()).rfind(path.string(), 0), 0u) << error.what();
+  } catch (const ParameterError& error) {
+    EXPECT_EQ(std::string(error.what()).rfind(path.string(), 0), 0u) << error.what();
+  }
+}
+
+const Index3 kDims{5, 4, 3};
+
+TEST(BadInput, TruncatedFiles) {
+  auto folder = test::temporaryDirectory("bad-truncated");
+  auto data = rampBytes<uint16_t>(kDims);
+  data.resize(data.size() - 1);
+  writeBytes(folder / "a.nrrd", concat("NRRD0004\ntype: ushort\ndimension: 3\nsizes: 5 4 3\nencoding: raw\nendian: little\n\n", data));
+  expectInputFailure(folder / "a.nrrd");
+  writeBytes(folder / "b.mha", concat("NDims = 3\nDimSize = 5 4 3\nElementType = MET_USHORT\nElementDataFile = LOCAL\n", data));
+  expectInputFailure(folder / "b.mha");
+  auto gz = gzipBytes(rampBytes<uint16_t>(kDims), "t");
+  gz.resize(gz.size() / 2);
+  writeBytes(folder / "c.nrrd", concat("NRRD0004\ntype: ushort\ndimension: 3\nsizes: 5 4 3\nencoding: gzip\n\n", gz));
+  expectInputFailure(folder / "c.nrrd");
+  writeBytes(folder / "d.vtk", concat("# vtk DataFile Version 2.0\nx\nBINARY\nDATASET STRUCTURED_POINTS\nDIMENSIONS 5 4 3\n"
+                                      "POINT_DATA 60\nSCALARS s unsigned_short\n", data));
+  expectInputFailure(folder / "d.vtk");
+  writeText(folder / "e.nii", std::string(100, 'x'));
+  expectInputFailure(folder / "e.nii");
+}
+
+TEST(BadInput, TruncatedRealFiles) {
+  // The first half of each real file.
+  auto folder = test::temporaryDirectory("bad-real");
+  for (const char* relative : {"ct-engine/engine.nii.gz", "vtk-neghip/neghip.slc", "vtk-hydrogen/hydrogen.vti",
+                               "neubias-spots/xyz_16bit__spots.tif", "vtk-ironprot/ironProt.vtk",
+                               "tcia-mr-scout-dicom/1-1.dcm"}) {
+    auto source = test::sharedData(relative);
+    if (!std::filesystem::exists(source)) GTEST_SKIP() << "no shared data";
+    std::ifstream stream(source, std::ios::binary);
+    std::vector<char> bytes((std::istreambuf_iterator<char>(stream)), {});
+    bytes.resize(bytes.size() / 2);
+    auto target = folder / source.filename();
+    test::writeBytes(target, bytes.data(), bytes.size());
+    expectInputFailure(target);
+  }
+}
+
+TEST(BadInput, SizesThatDisagreeOverflowOrExceedMemory) {
+  auto folder = test::temporaryDirectory("bad-sizes");
+  writeText(folder / "overflow.nrrd", "NRRD0004\ntype: double\ndimension: 3\nsizes: 4294967296 4294967296 4294967296\n"
+                                      "encoding: raw\n\n");
+  expectInputFailure(folder / "overflow.nrrd");
+  // Fits 64 bits but not memory, and the file has no data: must not try to allocate 8 TB.
+  writeText(folder / "huge.nrrd", "NRRD0004\ntype: float\ndimension: 3\nsizes: 20000 20000 5000\nencoding: gzip\n\nxx");
+  expectInputFailure(folder / "huge.nrrd");
+  writeText(folder / "huge.mhd", "NDims = 3\nDimSize = 100000 100000 100000\nElementType = MET_FLOAT\nElementDataFile = huge.raw\n");
+  writeText(folder / "huge.raw", "tiny");
+  expectInputFailure(folder / "huge.mhd");
+  writeText(folder / "dims.mhd", "NDims = 3\nDimSize = 5 4\nElementType = MET_FLOAT\nElementDataFile = LOCAL\n");
+  expectInputFailure(folder / "dims.mhd");
+  ReadOptions raw;
+  raw.rawDims = Index3{1000, 1000, 1000};
+  raw.rawType = VoxelType::U8;
+  writeText(folder / "small.raw", "abc");
+  expectInputFailure(folder / "small.raw", raw);
+  // A NIfTI whose dims claim more than the gzip stream holds.
+  std::vector<uint8_t> header(352, 0);
+  storeValue<int32_t>(header.data(), 348);
+  int16_t dim[8] = {3, 30000, 30000, 30000, 1, 1, 1, 1};
+  for (int i = 0; i < 8; ++i) storeValue<int16_t>(header.data() + 40 + 2 * i, dim[i]);
+  storeValue<int16_t>(header.data() + 70, 2);
+  storeValue<float>(header.data() + 108, 352);
+  std::memcpy(header.data() + 344, "n+1", 4);
+  writeBytes(folder / "huge.nii.gz", gzipBytes(header, "t"));
+  expectInputFailure(folder / "huge.nii.gz");
+}
+
+TEST(BadInput, UnknownTypesAndEncodings) {
+  auto folder = test::temporaryDirectory("bad-types");
+  writeText(folder / "a.nrrd", "NRRD0004\ntype: quaternion\ndimension: 3\nsizes: 5 4 3\nencoding: raw\n\n");
+  expectInputFailure(folder / "a.nrrd");
+  writeText(folder / "b.nrrd", "NRRD0004\ntype: float\ndimension: 3\nsizes: 5 4 3\nencoding: zrl\n\n");
+  expectInputFailure(folder / "b.nrrd");
+  writeText(folder / "c.mha", "NDims = 3\nDimSize = 5 4 3\nElementType = MET_STRING\nElementDataFile = LOCAL\n");
+  expectInputFailure(folder / "c.mha");
+  writeText(folder / "d.vti", "<VTKFile type=\"ImageData\" compressor=\"vtkLZ4DataCompressor\"><ImageData WholeExtent=\"0 1 0 1 0 1\"/></VTKFile>");
+  expectInputFailure(folder / "d.vti");
+  writeText(folder / "e.vtk", "# vtk DataFile Version 2.0\nx\nASCII\nDATASET STRUCTURED_POINTS\nDIMENSIONS 1 1 1\nPOINT_DATA 1\n"
+                              "SCALARS s bit\n1\n");
+  expectInputFailure(folder / "e.vtk");
+  writeText(folder / "f.xyz", "hello");
+  expectInputFailure(folder / "f.xyz");
+  writeText(folder / "g.tif", "not a tiff at all");
+  expectInputFailure(folder / "g.tif");
+}
+
+TEST(BadInput, MissingDataFiles) {
+  auto folder = test::temporaryDirectory("bad-missing");
+  writeText(folder / "a.nhdr", "NRRD0004\ntype: float\ndimension: 3\nsizes: 5 4 3\nencoding: raw\ndata file: nowhere.raw\n");
+  expectInputFailure(folder / "a.nhdr");
+  writeText(folder / "b.mhd", "NDims = 3\nDimSize = 5 4 3\nElementType = MET_FLOAT\nElementDataFile = nowhere.raw\n");
+  expectInputFailure(folder / "b.mhd");
+  expectInputFailure(folder / "does-not-exist.nii");
+  expectInputFailure(folder / "nothing*.tif");
+}
+
+TEST(BadInput, FolderOfMixedDicomSeries) {
+  FATHOM_REQUIRE_SHARED(source, "tcia-mr-scout-dicom");
+  auto folder = test::temporaryDirectory("bad-dicom-mixed");
+  std::string uid = "1.3.6.1.4.1.14519.5.2.1.6450.2626.543752157596610030891930347431";  // pydicom: SeriesInstanceUID
+  for (const char* name : {"1-1.dcm", "1-2.dcm", "1-3.dcm"}) {
+    std::ifstream stream(source / name, std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(stream)), {});
+    if (std::string(name) == "1-3.dcm") {
+      // Give the third slice another series UID of the same length.
+      size_t at = bytes.find(uid);
+      ASSERT_NE(at, std::string::npos);
+      bytes[at + uid.size() - 1] = '9';
+    }
+    writeText(folder / name, bytes);
+  }
+  try {
+    readVolume(folder);
+    ADD_FAILURE() << "a folder with two series was read";
+  } catch (const InputError& error) {
+    std::string message = error.what();
+    EXPECT_EQ(message.rfind(folder.string(), 0), 0u) << message;
+    EXPECT_NE(message.find("2 DICOM series"), std::string::npos) << message;
+    EXPECT_NE(message.find(uid), std::string::npos) << message;
+  }
+  ReadOptions options;
+  options.series = uid;
+  EXPECT_EQ(readVolume(folder, options).dims(), (Index3{512, 512, 2}));
+}
+
+}  // namespace
+}  // namespace fathom
