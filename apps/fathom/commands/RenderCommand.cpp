@@ -12,10 +12,12 @@
 #include "commands/Commands.h"
 #include "fathom/core/Error.h"
 #include "fathom/core/Parallel.h"
+#include "fathom/io/OutputFile.h"
+#include "fathom/pipeline/EvaluationMode.h"
+#include "fathom/render/RenderScene.h"
 #include "fathom/render/ColorName.h"
 #include "fathom/render/Colormap.h"
 #include "fathom/render/VolumeRenderer.h"
-#include "fathom/volume/Statistics.h"
 
 namespace fathom::app {
 namespace {
@@ -63,14 +65,19 @@ std::filesystem::path framePath(const std::filesystem::path& output, int frame) 
 
 int runRender(const RenderArgs& args) {
   auto start = std::chrono::steady_clock::now();
-  if (!args.steps.empty() || !args.transferFunction.empty())
-    throw UnsupportedError("render: --step and --tf need the evaluation engine, which this build does not have yet");
-  if (args.evaluation && *args.evaluation != "reconstruct")
-    throw UnsupportedError("render: --eval " + *args.evaluation + " needs the evaluation engine, which this build does not have yet");
-  auto volume = std::make_shared<Volume>(readVolume(args.input.path, args.input.readOptions()));
+  TransferFunction tf;
+  if (!args.transferFunction.empty()) tf = readTransferFunction(args.transferFunction);
+  for (const auto& text : args.steps) tf.steps.push_back(parseStepArgument(text));
+  std::filesystem::path output = args.output;
+  if (args.turntable == 0) checkWritable(output, args.force);
+  auto volume = std::make_shared<const Volume>(readVolume(args.input.path, args.input.readOptions()));
   double readSeconds = secondsSince(start);
 
-  RenderSettings settings;
+  SessionOptions options;
+  options.mode = evaluationModeFromString(args.evaluation ? *args.evaluation : "integrated");
+  RenderScene scene = makeRenderScene(volume, tf, options);
+  RenderSettings& settings = scene.settings;
+  // The command line overrides the document's render section.
   if (args.mode) settings.mode = *args.mode;
   if (args.azimuth) settings.view.azimuth = *args.azimuth;
   if (args.elevation) settings.view.elevation = *args.elevation;
@@ -83,30 +90,27 @@ int runRender(const RenderArgs& args) {
   if (args.gradientThreshold) settings.gradientThreshold = *args.gradientThreshold;
   if (args.sampleDistance) settings.sampleDistance = *args.sampleDistance;
   if (settings.mode == "iso" && settings.isoValues.empty())
-    throw ParameterError("render: --mode iso needs --iso V[,V...]");
+    throw ParameterError("render: --mode iso needs --iso V[,V...] (or iso_values in the document's render section)");
 
   int channels = volume->channelCount();
   if (args.channel && (*args.channel < 0 || *args.channel >= channels))
-    throw ParameterError("--channel " + std::to_string(*args.channel) + ": the volume has " + std::to_string(channels) +
-                         " channel(s)");
-  std::vector<RenderChannel> renderChannels;
+    throw ParameterError("--channel " + std::to_string(*args.channel) + ": " + args.input.path + " has " +
+                         std::to_string(channels) + " channel(s)");
+  std::vector<RenderChannel> renderChannels = scene.channels;
   for (int channel = 0; channel < channels; ++channel) {
-    RenderChannel renderChannel;
-    auto values = std::make_shared<std::vector<float>>(volume->channel(channel).begin(), volume->channel(channel).end());
-    renderChannel.field = std::make_shared<DenseField>(volume->grid(), values);
-    ColoringSettings& coloring = renderChannel.coloring;
-    coloring.colormap = args.colormap ? *args.colormap : defaultChannelColormap(channel, channels);
+    ColoringSettings& coloring = renderChannels[size_t(channel)].coloring;
+    if (args.colormap) coloring.colormap = *args.colormap;
     if (args.shading) coloring.shading = *args.shading == "on";
     if (args.opacityScale) coloring.opacityScale = *args.opacityScale;
     if (args.range.size() == 2) coloring.range = std::array<double, 2>{args.range[0], args.range[1]};
-    coloring.visible = !args.channel || *args.channel == channel;
-    renderChannels.push_back(std::move(renderChannel));
+    if (args.channel) coloring.visible = *args.channel == channel;
   }
+  std::vector<bool> visible;
+  for (const RenderChannel& channel : renderChannels) visible.push_back(channel.coloring.visible);
   auto prepareStart = std::chrono::steady_clock::now();
   VolumeRenderer renderer(std::move(renderChannels));
   double setupSeconds = secondsSince(prepareStart);
 
-  std::filesystem::path output = args.output;
   int frames = std::max(1, args.turntable);
   RenderStats total;
   double encodeSeconds = 0;
@@ -134,7 +138,7 @@ int runRender(const RenderArgs& args) {
     stats["input"] = args.input.path;
     stats["output"] = args.output;
     stats["mode"] = settings.mode;
-    stats["evaluation"] = "reconstruct";
+    stats["evaluation"] = std::string(toString(options.mode));
     stats["image"] = {settings.view.width, settings.view.height};
     stats["frames"] = frames;
     stats["threads"] = threadCount();
@@ -145,7 +149,10 @@ int runRender(const RenderArgs& args) {
     stats["skipped_samples"] = total.skippedSamples;
     stats["samples_per_second"] = total.traceSeconds > 0 ? double(total.samples) / total.traceSeconds : 0.0;
     stats["fraction_touched"] = total.touchedFraction();
-    stats["steps"] = nlohmann::json::array();
+    // What the engine computed for the rays, per visible channel and step.
+    stats["engine"] = nlohmann::json::array();
+    for (int channel = 0; channel < channels; ++channel)
+      if (visible[size_t(channel)]) stats["engine"].push_back(toJson(scene.session->stats(channel)));
     std::cout << stats.dump(2) << "\n";
   }
   return 0;

@@ -7,7 +7,9 @@
 #include "fathom/core/Error.h"
 #include "fathom/render/Colormap.h"
 #include "fathom/render/SliceRenderer.h"
-#include "fathom/volume/Statistics.h"
+#include "fathom/io/OutputFile.h"
+#include "fathom/pipeline/EvaluationMode.h"
+#include "fathom/render/RenderScene.h"
 
 namespace fathom::app {
 namespace {
@@ -26,25 +28,26 @@ struct SliceArgs {
 };
 
 int runSlice(const SliceArgs& args) {
-  if (!args.steps.empty() || !args.transferFunction.empty())
-    throw UnsupportedError("slice: --step and --tf need the evaluation engine, which this build does not have yet");
-  Volume volume = readVolume(args.input.path, args.input.readOptions());
-  if (args.channel < 0 || args.channel >= volume.channelCount())
-    throw ParameterError("--channel " + std::to_string(args.channel) + ": the volume has " +
-                         std::to_string(volume.channelCount()) + " channel(s)");
+  TransferFunction tf;
+  if (!args.transferFunction.empty()) tf = readTransferFunction(args.transferFunction);
+  for (const auto& text : args.steps) tf.steps.push_back(parseStepArgument(text));
+  checkWritable(args.output, args.force);
+  auto volume = std::make_shared<const Volume>(readVolume(args.input.path, args.input.readOptions()));
+  if (args.channel < 0 || args.channel >= volume->channelCount())
+    throw ParameterError("--channel " + std::to_string(args.channel) + ": " + args.input.path + " has " +
+                         std::to_string(volume->channelCount()) + " channel(s)");
   int axis = args.axis == "x" ? 0 : args.axis == "y" ? 1 : 2;
-  int64_t index = args.index ? *args.index : volume.dims()[axis] / 2;
-  auto values = std::make_shared<std::vector<float>>(volume.channel(args.channel).begin(), volume.channel(args.channel).end());
-  DenseField field(volume.grid(), values);
-  ColoringSettings coloring;
+  int64_t index = args.index ? *args.index : volume->dims()[axis] / 2;
+  SessionOptions options;
+  // A slice needs only its own slab of bricks: integrated evaluation computes just that.
+  options.mode = evaluationModeFromString(args.evaluation ? *args.evaluation : "integrated");
+  RenderScene scene = makeRenderScene(volume, tf, options);
+  RenderChannel& channel = scene.channels[size_t(args.channel)];
+  ColoringSettings coloring = channel.coloring;
   if (args.colormap) coloring.colormap = *args.colormap;
-  std::array<double, 2> range;
-  if (args.range.size() == 2) {
-    range = {args.range[0], args.range[1]};
-  } else {
-    Statistics stats = computeStatistics(field.values(), {});
-    range = {stats.min, stats.max};
-  }
+  std::array<double, 2> range = *channel.fallbackRange;
+  if (args.range.size() == 2) range = {args.range[0], args.range[1]};
+  Field& field = *channel.field;
   Image image = renderSlice(field, coloring, range, axis, index);
   std::filesystem::path output = args.output;
   std::string extension = output.extension().string();

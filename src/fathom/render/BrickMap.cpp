@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "fathom/core/Error.h"
+#include "fathom/core/Memory.h"
 #include "fathom/core/Parallel.h"
 
 namespace fathom {
@@ -23,6 +24,20 @@ BrickMap::BrickMap(Field& field) : field_(field), brickSize_(field.brickSize()) 
   for (size_t index = 0; index < count; ++index) state_[index].store(kUnknown), touched_[index].store(0);
   minimum_ = std::make_unique<float[]>(count);
   maximum_ = std::make_unique<float[]>(count);
+
+  constexpr int64_t tile = 8;
+  Index3 tiles{(dims.x + tile - 1) / tile, (dims.y + tile - 1) / tile, (dims.z + tile - 1) / tile};
+  uint64_t voxels = checkedProduct({uint64_t(tiles.x), uint64_t(tiles.y), uint64_t(tiles.z), uint64_t(tile * tile * tile)},
+                                   "render copy");
+  checkAllocation(voxels * sizeof(float), "the renderer's copy of the field");
+  tiled_ = std::make_unique_for_overwrite<float[]>(size_t(voxels));
+  const int64_t tileStride[3] = {tile * tile * tile, tile * tile * tile * tiles.x, tile * tile * tile * tiles.x * tiles.y};
+  const int64_t withinStride[3] = {1, tile, tile * tile};
+  for (int axis = 0; axis < 3; ++axis) {
+    offsets_[axis].resize(size_t(dims[axis]));
+    for (int64_t i = 0; i < dims[axis]; ++i)
+      offsets_[axis][size_t(i)] = (i / tile) * tileStride[axis] + (i % tile) * withinStride[axis];
+  }
 }
 
 Box BrickMap::brickBox(int64_t bx, int64_t by, int64_t bz) const {
@@ -52,6 +67,9 @@ void BrickMap::recordRange(int64_t bx, int64_t by, int64_t bz) {
   for (int64_t z = box.lower.z; z < box.upper.z; ++z)
     for (int64_t y = box.lower.y; y < box.upper.y; ++y) {
       const float* row = values + grid.index(box.lower.x, y, z);
+      float* tiledRow = tiled_.get() + offsets_[1][size_t(y)] + offsets_[2][size_t(z)];
+      const int64_t* offsetX = offsets_[0].data() + box.lower.x;
+      for (int64_t x = 0; x < box.upper.x - box.lower.x; ++x) tiledRow[offsetX[x]] = row[x];
       for (int64_t x = 0; x < box.upper.x - box.lower.x; ++x) {
         // NaN compares false both ways and would vanish from the range; treat it as "anything".
         float value = std::isnan(row[x]) ? -std::numeric_limits<float>::infinity() : row[x];

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 
 #include "fathom/render/BrickMap.h"
 
@@ -22,32 +23,19 @@ class FieldAccessor {
     for (int axis = 0; axis < 3; ++axis) {
       maxPosition_[axis] = float(dims_[axis] - 1);
       maxBase_[axis] = std::max<int64_t>(dims_[axis] - 2, 0);
+      upperStep_[axis] = dims_[axis] > 1 ? 1 : 0;
     }
-    stepX_ = dims_.x > 1 ? 1 : 0;
-    stepY_ = dims_.y > 1 ? strideY_ : 0;
-    stepZ_ = dims_.z > 1 ? strideZ_ : 0;
+    data_ = map.tiled();
+    for (int axis = 0; axis < 3; ++axis) offsets_[axis] = map.offsets(axis);
   }
 
-  // Makes the voxels sampled within `margin` (0 or 1 voxel) of position p readable.
-  void require(float x, float y, float z, float margin) {
-    int64_t lowX = base(x - margin, 0), lowY = base(y - margin, 1), lowZ = base(z - margin, 2);
-    int64_t highX = std::min(base(x + margin, 0) + 1, dims_.x - 1), highY = std::min(base(y + margin, 1) + 1, dims_.y - 1),
-            highZ = std::min(base(z + margin, 2) + 1, dims_.z - 1);
-    if (lowX >= known_.lower.x && lowY >= known_.lower.y && lowZ >= known_.lower.z && highX < known_.upper.x &&
-        highY < known_.upper.y && highZ < known_.upper.z)
-      return;
-    int shift = map_.brickShift();
-    for (int64_t bz = lowZ >> shift; bz <= highZ >> shift; ++bz)
-      for (int64_t by = lowY >> shift; by <= highY >> shift; ++by)
-        for (int64_t bx = lowX >> shift; bx <= highX >> shift; ++bx) {
-          int64_t brick = map_.brickIndex(bx, by, bz);
-          if (!map_.ready(brick)) map_.ensure(bx, by, bz);
-          map_.markTouched(brick);
-        }
-    if (!data_) data_ = map_.field().values().data();
-    // Remember the brick holding the sample itself: most later samples fall inside it.
-    int64_t cx = base(x, 0) >> shift, cy = base(y, 1) >> shift, cz = base(z, 2) >> shift;
-    known_ = map_.brickBox(cx, cy, cz);
+  // Makes the voxels sampled within `margin` (0 or 1 voxel) of position p readable. The common
+  // case, p well inside the brick made sure of last, costs six comparisons.
+  void require(float x, float y, float z, int margin) {
+    const float* low = fastLow_[margin];
+    const float* high = fastHigh_[margin];
+    if (x >= low[0] && y >= low[1] && z >= low[2] && x < high[0] && y < high[1] && z < high[2]) return;
+    requireSlow(x, y, z, margin);
   }
 
   // Trilinear interpolation at p; require() must have covered p.
@@ -58,11 +46,16 @@ class FieldAccessor {
     int64_t ix = std::min(int64_t(x), maxBase_[0]), iy = std::min(int64_t(y), maxBase_[1]),
             iz = std::min(int64_t(z), maxBase_[2]);
     float fx = x - float(ix), fy = y - float(iy), fz = z - float(iz);
-    const float* p = data_ + ix + iy * strideY_ + iz * strideZ_;
-    float c00 = p[0] + (p[stepX_] - p[0]) * fx;
-    float c10 = p[stepY_] + (p[stepY_ + stepX_] - p[stepY_]) * fx;
-    float c01 = p[stepZ_] + (p[stepZ_ + stepX_] - p[stepZ_]) * fx;
-    float c11 = p[stepZ_ + stepY_] + (p[stepZ_ + stepY_ + stepX_] - p[stepZ_ + stepY_]) * fx;
+    // The upper neighbor index is clamped by construction: maxBase_ is dims - 2 (or 0 for one voxel,
+    // where the neighbor table entry repeats the voxel).
+    int64_t x0 = offsets_[0][ix], x1 = offsets_[0][ix + upperStep_[0]];
+    int64_t y0 = offsets_[1][iy], y1 = offsets_[1][iy + upperStep_[1]];
+    int64_t z0 = offsets_[2][iz], z1 = offsets_[2][iz + upperStep_[2]];
+    const float* p = data_;
+    float c00 = p[x0 + y0 + z0] + (p[x1 + y0 + z0] - p[x0 + y0 + z0]) * fx;
+    float c10 = p[x0 + y1 + z0] + (p[x1 + y1 + z0] - p[x0 + y1 + z0]) * fx;
+    float c01 = p[x0 + y0 + z1] + (p[x1 + y0 + z1] - p[x0 + y0 + z1]) * fx;
+    float c11 = p[x0 + y1 + z1] + (p[x1 + y1 + z1] - p[x0 + y1 + z1]) * fx;
     float c0 = c00 + (c10 - c00) * fy;
     float c1 = c01 + (c11 - c01) * fy;
     return c0 + (c1 - c0) * fz;
@@ -77,6 +70,30 @@ class FieldAccessor {
   }
 
  private:
+  void requireSlow(float x, float y, float z, int margin) {
+    int64_t lowX = base(x - float(margin), 0), lowY = base(y - float(margin), 1), lowZ = base(z - float(margin), 2);
+    int64_t highX = std::min(base(x + float(margin), 0) + 1, dims_.x - 1);
+    int64_t highY = std::min(base(y + float(margin), 1) + 1, dims_.y - 1);
+    int64_t highZ = std::min(base(z + float(margin), 2) + 1, dims_.z - 1);
+    int shift = map_.brickShift();
+    for (int64_t bz = lowZ >> shift; bz <= highZ >> shift; ++bz)
+      for (int64_t by = lowY >> shift; by <= highY >> shift; ++by)
+        for (int64_t bx = lowX >> shift; bx <= highX >> shift; ++bx) {
+          int64_t brick = map_.brickIndex(bx, by, bz);
+          if (!map_.ready(brick)) map_.ensure(bx, by, bz);
+          map_.markTouched(brick);
+        }
+    // Remember the brick holding the sample itself, as the positions whose footprint (voxels
+    // floor(p - m) .. floor(p + m) + 1, clamped) stays inside it: most later samples fall there.
+    Box known = map_.brickBox(base(x, 0) >> shift, base(y, 1) >> shift, base(z, 2) >> shift);
+    constexpr float infinity = std::numeric_limits<float>::infinity();
+    for (int m = 0; m < 2; ++m)
+      for (int axis = 0; axis < 3; ++axis) {
+        fastLow_[m][axis] = known.lower[axis] == 0 ? -infinity : float(known.lower[axis] + m);
+        fastHigh_[m][axis] = known.upper[axis] == dims_[axis] ? infinity : float(known.upper[axis] - 1 - m);
+      }
+  }
+
   int64_t base(float position, int axis) const {
     return std::min(int64_t(std::clamp(position, 0.f, maxPosition_[axis])), maxBase_[axis]);
   }
@@ -84,10 +101,13 @@ class FieldAccessor {
   BrickMap& map_;
   const float* data_ = nullptr;
   Index3 dims_;
-  int64_t strideY_, strideZ_, stepX_, stepY_, stepZ_;
+  int64_t strideY_, strideZ_;
+  const int64_t* offsets_[3];
+  int64_t upperStep_[3];
   float maxPosition_[3];
   int64_t maxBase_[3];
-  Box known_{};  // voxels known readable (the last brick made sure of); empty at first
+  // Positions whose footprint (margin 0 or 1) lies in the brick made sure of last; empty at first.
+  float fastLow_[2][3] = {{1, 1, 1}, {1, 1, 1}}, fastHigh_[2][3] = {{0, 0, 0}, {0, 0, 0}};
 };
 
 }  // namespace fathom

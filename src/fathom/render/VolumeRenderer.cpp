@@ -58,6 +58,14 @@ struct Lighting {
   bool enabled;
   float ambient, diffuse, specular, shininess;
   float flatGradient;  // below this magnitude there is no surface to light
+  // specular * cosine^shininess at cosine = i / (kHighlightSteps - 1): no pow() per sample.
+  static constexpr int kHighlightSteps = 1024;
+  std::vector<float> highlight;
+  void prepare() {
+    highlight.resize(kHighlightSteps);
+    for (int i = 0; i < kHighlightSteps; ++i)
+      highlight[size_t(i)] = specular > 0 ? specular * std::pow(float(i) / (kHighlightSteps - 1), shininess) : 0.f;
+  }
 };
 
 // Blinn-Phong with a headlight (light and eye along the ray, so the half vector is the light
@@ -69,7 +77,7 @@ inline void shade(float rgb[3], const float gradient[3], const float towardsEye[
     cosine = std::fabs(gradient[0] * towardsEye[0] + gradient[1] * towardsEye[1] + gradient[2] * towardsEye[2]) /
              magnitude;
   float lit = light.ambient + light.diffuse * cosine;
-  float highlight = light.specular > 0 ? light.specular * std::pow(cosine, light.shininess) : 0.f;
+  float highlight = light.highlight[size_t(std::min(cosine, 1.f) * float(Lighting::kHighlightSteps - 1) + 0.5f)];
   for (int c = 0; c < 3; ++c) rgb[c] = rgb[c] * lit + highlight;
 }
 
@@ -100,6 +108,9 @@ struct FrameSetup {
   Lighting lighting[kMaxChannels];
   float boundaryScale[kMaxChannels];           // gradient magnitude that means full opacity
   float opacityScale[kMaxChannels];
+  // 1 - (1 - a)^ratio at a = i / (kOpacitySteps - 1), for opacities computed per sample (boundary).
+  static constexpr int kOpacitySteps = 1024;
+  std::vector<float> correctedOpacity;
 };
 
 struct TileCounters {
@@ -185,7 +196,7 @@ class RayTracer {
   }
 
   template <Mode mode>
-  bool canSkip(int64_t brick) const {
+  bool canSkip(int64_t brick, const float* best) const {
     if constexpr (mode == Mode::Average || mode == Mode::AttenuatedMip || mode == Mode::Boundary) return false;
     for (int c = 0; c < frame_.channelCount; ++c) {
       float low, high;
@@ -193,9 +204,9 @@ class RayTracer {
       if constexpr (mode == Mode::Dvr) {
         if (frame_.tables[c]->anyOpacity(low, high)) return false;
       } else if constexpr (mode == Mode::Mip) {
-        if (!(high <= best_[c])) return false;
+        if (!(high <= best[c])) return false;
       } else if constexpr (mode == Mode::Minip) {
-        if (!(low >= best_[c])) return false;
+        if (!(low >= best[c])) return false;
       } else if constexpr (mode == Mode::Iso) {
         // Skip only a brick on the same side of every iso-value as the last sample, so no
         // crossing can hide in it.
@@ -209,13 +220,13 @@ class RayTracer {
     return true;
   }
 
-  float sampleAt(int c, const float p[3], float margin) {
+  float sampleAt(int c, const float p[3], int margin) {
     accessors_[c]->require(p[0], p[1], p[2], margin);
     return accessors_[c]->sample(p[0], p[1], p[2]);
   }
 
   void gradientAt(int c, const float p[3], float g[3]) {
-    accessors_[c]->require(p[0], p[1], p[2], 1.f);
+    accessors_[c]->require(p[0], p[1], p[2], 1);
     accessors_[c]->gradient(p[0], p[1], p[2], frame_.inverseTwoSpacing, g);
   }
 
@@ -239,9 +250,10 @@ class RayTracer {
   void march(float out[4]) {
     const int channels = frame_.channelCount;
     const float step = frame_.step;
+    float best[kMaxChannels], sum[kMaxChannels];
     for (int c = 0; c < channels; ++c) {
-      best_[c] = mode == Mode::Minip ? std::numeric_limits<float>::infinity() : -std::numeric_limits<float>::infinity();
-      sum_[c] = 0;
+      best[c] = mode == Mode::Minip ? std::numeric_limits<float>::infinity() : -std::numeric_limits<float>::infinity();
+      sum[c] = 0;
       hasPrevious_[c] = false;
     }
     float color[3] = {0, 0, 0}, alpha = 0;
@@ -252,17 +264,19 @@ class RayTracer {
     double exit = -std::numeric_limits<double>::infinity();
 
     int64_t k = int64_t(std::ceil(tNear_ / step - offset_));
+    const float tLast = float(tFar_);
     for (;; ++k) {
-      double t = (double(k) + offset_) * step;
-      if (t > tFar_) break;
-      float p[3] = {float(origin_[0] + direction_[0] * t), float(origin_[1] + direction_[1] * t),
-                    float(origin_[2] + direction_[2] * t)};
+      // Positions from the sample's number alone (not accumulated), so skipping a brick leaves
+      // every later sample exactly where it would have been.
+      float t = (float(k) + offset_) * step;
+      if (t > tLast) break;
+      float p[3] = {origin_[0] + direction_[0] * t, origin_[1] + direction_[1] * t, origin_[2] + direction_[2] * t};
       if (frame_.skipping && t >= exit) {
         int64_t brick = 0;
         exit = regionExit(p, t, brick);
         if (exit < 0) {
           exit = t;  // in a seam: look again at the next sample
-        } else if (canSkip<mode>(brick)) {
+        } else if (canSkip<mode>(brick, best)) {
           int64_t next = int64_t(std::floor(exit / step - offset_)) + 1;
           // An iso ray resumes at the last position inside the brick, so the crossing is
           // bracketed exactly as it would be without skipping.
@@ -293,7 +307,7 @@ class RayTracer {
             if (frame_.gradientThreshold && magnitude < *frame_.gradientThreshold) continue;
             float base = std::min(magnitude * frame_.boundaryScale[c], 1.f) * frame_.opacityScale[c];
             base = std::min(base, 1.f);
-            a = base >= 1.f ? 1.f : 1.f - std::pow(1.f - base, frame_.ratio);
+            a = frame_.correctedOpacity[size_t(base * float(FrameSetup::kOpacitySteps - 1) + 0.5f)];
             if (a <= 0.f) continue;
           }
           float rgb[3] = {entry.r, entry.g, entry.b};
@@ -314,15 +328,15 @@ class RayTracer {
       } else if constexpr (mode == Mode::Mip || mode == Mode::Minip) {
         for (int c = 0; c < channels; ++c) {
           float value = sampleAt(c, p, 0);
-          best_[c] = mode == Mode::Mip ? std::max(best_[c], value) : std::min(best_[c], value);
+          best[c] = mode == Mode::Mip ? std::max(best[c], value) : std::min(best[c], value);
         }
       } else if constexpr (mode == Mode::Average) {
-        for (int c = 0; c < channels; ++c) sum_[c] += sampleAt(c, p, 0);
+        for (int c = 0; c < channels; ++c) sum[c] += sampleAt(c, p, 0);
       } else if constexpr (mode == Mode::AttenuatedMip) {
         for (int c = 0; c < channels; ++c) {
           float u = std::clamp(frame_.rawTables[c]->normalized(sampleAt(c, p, 0)), 0.f, 1.f);
-          sum_[c] += u * frame_.ratio;
-          best_[c] = std::max(best_[c], u * std::exp(-frame_.attenuation * sum_[c]));
+          sum[c] += u * frame_.ratio;
+          best[c] = std::max(best[c], u * std::exp(-frame_.attenuation * sum[c]));
         }
       } else if constexpr (mode == Mode::Iso) {
         for (int c = 0; c < channels; ++c) {
@@ -332,7 +346,7 @@ class RayTracer {
               float fa = previous_[c] - iso, fb = value - iso;
               if ((fa < 0) == (fb < 0) && fb != 0 && fa != 0) continue;
               if (fa == 0 && fb == 0) continue;
-              float hit = fa == 0 ? float(previousT_[c]) : refine(c, iso, float(previousT_[c]), fa, float(t), fb);
+              float hit = fa == 0 ? previousT_[c] : refine(c, iso, previousT_[c], fa, t, fb);
               if (hit < isoHitT) isoHitT = hit, isoChannel = c, isoValue = iso;
             }
           }
@@ -365,8 +379,8 @@ class RayTracer {
       // Projections show each channel's colormap at the projected value, added across channels
       // (Fiji's composite view).
       for (int c = 0; c < channels; ++c) {
-        float value = best_[c];
-        if constexpr (mode == Mode::Average) value = sum_[c] / float(count);
+        float value = best[c];
+        if constexpr (mode == Mode::Average) value = sum[c] / float(count);
         if constexpr (mode == Mode::AttenuatedMip) {
           const ColorTable& table = *frame_.rawTables[c];
           value = float(table.low() + double(value) * (table.high() - table.low()));
@@ -384,8 +398,8 @@ class RayTracer {
   float origin_[3], direction_[3], towardsEye_[3];
   double tNear_ = 0, tFar_ = 0;
   float offset_ = 0;
-  float best_[kMaxChannels], sum_[kMaxChannels], previous_[kMaxChannels];
-  double previousT_[kMaxChannels];
+  float previous_[kMaxChannels];
+  float previousT_[kMaxChannels];
   bool hasPrevious_[kMaxChannels];
 };
 
@@ -420,10 +434,10 @@ std::array<double, 2> VolumeRenderer::colorRange(int index) {
     float low, high;
     if (coloring.range) {
       channel.range = *coloring.range;
-    } else if (channel.input.field->knownRange(low, high)) {
-      channel.range = std::array<double, 2>{low, high};
     } else if (channel.input.fallbackRange) {
       channel.range = channel.input.fallbackRange;
+    } else if (channel.input.field->knownRange(low, high)) {
+      channel.range = std::array<double, 2>{low, high};
     } else {
       Field& field = *channel.input.field;
       field.ensure(field.grid().bounds());
@@ -484,6 +498,9 @@ Image VolumeRenderer::render(const RenderSettings& settings, RenderStats* stats,
   if (frame.mode == Mode::Iso && frame.isoValues.empty()) throw ParameterError("iso mode needs at least one iso-value");
   if (settings.gradientThreshold) frame.gradientThreshold = float(*settings.gradientThreshold);
   frame.attenuation = float(settings.attenuation);
+  frame.correctedOpacity.resize(FrameSetup::kOpacitySteps);
+  for (int i = 0; i < FrameSetup::kOpacitySteps; ++i)
+    frame.correctedOpacity[size_t(i)] = float(1 - std::pow(1 - double(i) / (FrameSetup::kOpacitySteps - 1), settings.sampleDistance));
 
   std::vector<ColorTable> rawTables, tables;
   std::vector<int> visible;
@@ -505,7 +522,8 @@ Image VolumeRenderer::render(const RenderSettings& settings, RenderStats* stats,
     frame.tables[c] = &tables.back();
     double span = rawTables.back().high() - rawTables.back().low();
     frame.lighting[c] = {coloring.shading, float(coloring.ambient), float(coloring.diffuse), float(coloring.specular),
-                         float(coloring.shininess), float(1e-6 * span / smallest)};
+                         float(coloring.shininess), float(1e-6 * span / smallest), {}};
+    frame.lighting[c].prepare();
     // A step across the whole range within about four voxels is a full-opacity boundary.
     frame.boundaryScale[c] = float(4 * smallest / span);
     frame.opacityScale[c] = float(coloring.opacityScale);

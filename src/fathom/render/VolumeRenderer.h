@@ -25,8 +25,9 @@ namespace fathom {
 struct RenderChannel {
   std::shared_ptr<Field> field;
   ColoringSettings coloring;
-  // The intensities the colormap spans when the coloring has no range and the field does not
-  // know its own (e.g. the raw channel's range, so a lazy field need not be computed whole).
+  // The intensities the colormap spans when the coloring has no range (e.g. the raw channel's
+  // range: the same in every evaluation mode, and a lazy field need not be computed whole). Without
+  // it, the field's known range or, last, the range of all its values.
   std::optional<std::array<double, 2>> fallbackRange;
 };
 
@@ -59,7 +60,7 @@ class VolumeRenderer {
 
   int channelCount() const { return int(channels_.size()); }
   // The intensity range channel `index`'s colormap spans (resolved once: the coloring's range, the
-  // field's known range, the fallback, or the field's values).
+  // fallback, the field's known range, or the field's values).
   std::array<double, 2> colorRange(int index);
 
  private:

@@ -1,0 +1,31 @@
+#pragma once
+// A volume and a transfer-function document made ready to render: one engine session, and per
+// channel the processed field (reconstructed, integrated or hybrid, as the session evaluates it)
+// with its coloring from the document ("coloring", or the channel's own). Shared by the render and
+// slice commands and, later, the browser server.
+//
+// Colormap range: the coloring's "range" when given, otherwise the value range of the source
+// channel (the raw data). The same rule in every evaluation mode keeps reconstruct, integrated and
+// hybrid images identical and lets integrated evaluation compute only what the rays touch; give a
+// range for chains that change the scale of the values (gradient_magnitude, laplacian_sharpen).
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "fathom/pipeline/Session.h"
+#include "fathom/render/RenderSettings.h"
+#include "fathom/render/VolumeRenderer.h"
+
+namespace fathom {
+
+struct RenderScene {
+  std::unique_ptr<Session> session;
+  std::vector<RenderChannel> channels;  // one per channel of the volume; disabled ones not visible
+  RenderSettings settings;              // the document's render section, or the defaults
+};
+
+// Throws ParameterError naming the JSON path for bad coloring/render sections.
+RenderScene makeRenderScene(std::shared_ptr<const Volume> volume, const TransferFunction& transferFunction,
+                            const SessionOptions& options);
+
+}  // namespace fathom
