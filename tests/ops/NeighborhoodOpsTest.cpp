@@ -120,6 +120,29 @@ TEST(MedianOp, HandComputedWindow) {
   EXPECT_EQ(valueAt(result, volume, 0, 0, 0), window[13]);
 }
 
+// The selection network against a plain sort, on noise with repeated values (ties) and widths
+// that are not multiples of the 16 lanes.
+TEST(MedianOp, NetworkEqualsSortingOnNoiseWithTies) {
+  Volume volume = makeVolume({19, 9, 8}, [](int64_t x, int64_t y, int64_t z) { return double((x * 7 + y * 13 + z * 29) % 11); });
+  Volume noise = makeNoiseVolume({35, 6, 7}, 9);
+  for (const Volume* source : {&volume, &noise})
+    for (int64_t size : {3, 5, 7}) {
+      auto result = computeWhole(*makeOp("median", {{"size", double(size)}}, *source), *source);
+      const int64_t half = size / 2;
+      Index3 d = source->dims();
+      forEachVoxel(*source, [&](int64_t x, int64_t y, int64_t z) {
+        std::vector<float> window;
+        for (int64_t dz = -half; dz <= half; ++dz)
+          for (int64_t dy = -half; dy <= half; ++dy)
+            for (int64_t dx = -half; dx <= half; ++dx)
+              window.push_back(source->at(std::clamp<int64_t>(x + dx, 0, d.x - 1), std::clamp<int64_t>(y + dy, 0, d.y - 1),
+                                          std::clamp<int64_t>(z + dz, 0, d.z - 1)));
+        std::sort(window.begin(), window.end());
+        ASSERT_EQ(valueAt(result, *source, x, y, z), window[window.size() / 2]) << size << " at " << x << "," << y << "," << z;
+      });
+    }
+}
+
 TEST(LaplacianSharpenOp, LaplacianOfAQuadraticIsConstant) {
   // f = x² + 2y² + 3z²: the 6-neighbor Laplacian is exactly 2 + 4 + 6 = 12 in the interior.
   Volume volume = makeVolume({10, 10, 10}, [](int64_t x, int64_t y, int64_t z) { return double(x * x + 2 * y * y + 3 * z * z); });

@@ -28,7 +28,7 @@ std::string defaultText(const ParamSpec& spec) {
   if (spec.required) return "required";
   std::string text = toJson(spec.defaultValue).dump();
   if (text.size() > 2 && text.front() == '"') text = text.substr(1, text.size() - 2);
-  return spec.optional ? "optional (absent: " + text + ")" : "default " + text;
+  return spec.optional ? "optional" : "default " + text;
 }
 
 nlohmann::json catalogJson() {

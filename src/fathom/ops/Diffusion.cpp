@@ -1,10 +1,13 @@
 #include "fathom/ops/Diffusion.h"
 
 #include <algorithm>
+#include <bit>
+#include <cstdint>
 #include <cmath>
 #include <vector>
 
 #include "fathom/core/Parallel.h"
+#include "fathom/ops/Scratch.h"
 
 namespace fathom {
 
@@ -35,66 +38,129 @@ Diffusion::Diffusion(ParamSet params, const SourceInfo&)
 }
 
 namespace {
+// exp(x) for x <= 0 in float, written so the compiler vectorizes it (std::exp does not
+// vectorize without -ffast-math): 2^n · p(r) with r = x - n·ln2 in [-ln2/2, ln2/2] and a degree-6
+// polynomial; relative error below 2e-7. Results below 2^-126 flush to 0 (g is negligible there).
+inline float expNonPositive(float x) {
+  x = std::max(x, -87.0f);
+  const float n = std::floor(x * 1.44269504f + 0.5f);
+  float r = x - n * 0.693145752f;  // ln2 in two parts (Cody–Waite) keeps r exact
+  r -= n * 1.42860677e-6f;
+  float p = 1.0f / 720;
+  p = p * r + 1.0f / 120;
+  p = p * r + 1.0f / 24;
+  p = p * r + 1.0f / 6;
+  p = p * r + 0.5f;
+  p = p * r + 1.0f;
+  p = p * r + 1.0f;
+  const int32_t bits = (int32_t(n) + 127) << 23;
+  return p * std::bit_cast<float>(bits);
+}
+
 template <bool Exponential>
 inline float flux(float difference, float inverseKSquared) {
-  float ratio = difference * difference * inverseKSquared;
-  float conductance = Exponential ? std::exp(-ratio) : 1.0f / (1.0f + ratio);
+  const float ratio = difference * difference * inverseKSquared;
+  const float conductance = Exponential ? expNonPositive(-ratio) : 1.0f / (1.0f + ratio);
   return conductance * difference;
 }
 
+// One explicit step for one slice: target (box targetXY at slice z) from the previous level's
+// slices below/here/above (box sourceXY), clamping to sourceXY, which equals clamping to the
+// volume (see compute()).
 template <bool Exponential>
-void diffuseStep(const ConstBlock& source, const Block& target, float dt, float inverseKSquared) {
-  const Box& in = source.box;
-  const Box& out = target.box;
-  const int64_t width = out.size().x;
-  parallelFor(out.lower.z, out.upper.z, 1, [&](int64_t z0, int64_t z1) {
-    std::vector<float> padded(size_t(width + 2));
-    for (int64_t z = z0; z < z1; ++z)
-      for (int64_t y = out.lower.y; y < out.upper.y; ++y) {
-        for (int64_t i = 0; i < width + 2; ++i)
-          padded[size_t(i)] = source.at(std::clamp(out.lower.x - 1 + i, in.lower.x, in.upper.x - 1), y, z);
-        const float* center = padded.data() + 1;
-        const float* south = &source.at(out.lower.x, std::max(y - 1, in.lower.y), z);
-        const float* north = &source.at(out.lower.x, std::min(y + 1, in.upper.y - 1), z);
-        const float* below = &source.at(out.lower.x, y, std::max(z - 1, in.lower.z));
-        const float* above = &source.at(out.lower.x, y, std::min(z + 1, in.upper.z - 1));
-        float* result = &target.at(out.lower.x, y, z);
-        for (int64_t i = 0; i < width; ++i) {
-          const float value = center[i];
-          float sum = flux<Exponential>(center[i - 1] - value, inverseKSquared);
-          sum += flux<Exponential>(center[i + 1] - value, inverseKSquared);
-          sum += flux<Exponential>(south[i] - value, inverseKSquared);
-          sum += flux<Exponential>(north[i] - value, inverseKSquared);
-          sum += flux<Exponential>(below[i] - value, inverseKSquared);
-          sum += flux<Exponential>(above[i] - value, inverseKSquared);
-          result[i] = value + dt * sum;
-        }
-      }
-  });
+void diffuseSlice(const float* below, const float* here, const float* above, const Box& sourceXY, float* target,
+                  const Box& targetXY, float dt, float inverseKSquared, float* padded) {
+  const int64_t sourceWidth = sourceXY.size().x;
+  const int64_t width = targetXY.size().x;
+  for (int64_t y = targetXY.lower.y; y < targetXY.upper.y; ++y) {
+    const int64_t row = y - sourceXY.lower.y;
+    const int64_t rowSouth = std::max(y - 1, sourceXY.lower.y) - sourceXY.lower.y;
+    const int64_t rowNorth = std::min(y + 1, sourceXY.upper.y - 1) - sourceXY.lower.y;
+    const int64_t shift = targetXY.lower.x - sourceXY.lower.x;
+    const float* hereRow = here + row * sourceWidth;
+    for (int64_t i = 0; i < width + 2; ++i)
+      padded[i] = hereRow[std::clamp<int64_t>(shift - 1 + i, 0, sourceWidth - 1)];
+    const float* center = padded + 1;
+    const float* south = here + rowSouth * sourceWidth + shift;
+    const float* north = here + rowNorth * sourceWidth + shift;
+    const float* down = below + row * sourceWidth + shift;
+    const float* up = above + row * sourceWidth + shift;
+    float* result = target + (y - targetXY.lower.y) * width;
+    for (int64_t i = 0; i < width; ++i) {
+      const float value = center[i];
+      float sum = flux<Exponential>(center[i - 1] - value, inverseKSquared);
+      sum += flux<Exponential>(center[i + 1] - value, inverseKSquared);
+      sum += flux<Exponential>(south[i] - value, inverseKSquared);
+      sum += flux<Exponential>(north[i] - value, inverseKSquared);
+      sum += flux<Exponential>(down[i] - value, inverseKSquared);
+      sum += flux<Exponential>(up[i] - value, inverseKSquared);
+      result[i] = value + dt * sum;
+    }
+  }
 }
+
+Box planeOf(const Box& box) { return {{box.lower.x, box.lower.y, 0}, {box.upper.x, box.upper.y, 1}}; }
 }  // namespace
 
 void Diffusion::compute(const ConstBlock& input, const Block& output) const {
-  // Iteration k computes the output box grown by (iterations - k), clipped to the input box (which
-  // is the volume there); its neighbors then lie in the previous iteration's box or outside the
-  // volume, where clamping to that box equals clamping to the volume.
-  std::vector<float> current, next;
-  ConstBlock source = input;
-  for (int iteration = 1; iteration <= iterations_; ++iteration) {
-    int64_t reach = iterations_ - iteration;
-    Block target = output;
-    if (reach > 0) {
-      Box box = output.box.grown({reach, reach, reach}).intersected(input.box);
-      next.resize(size_t(box.voxelCount()));
-      target = Block{box, next.data()};
-    }
-    if (exponential_) diffuseStep<true>(source, target, dt_, inverseConductanceSquared_);
-    else diffuseStep<false>(source, target, dt_, inverseConductanceSquared_);
-    if (reach > 0) {
-      std::swap(current, next);
-      source = ConstBlock{target.box, current.data()};
-    }
+  if (exponential_) run<true>(input, output);
+  else run<false>(input, output);
+}
+
+// Streams slices through the iterations: level k (1..n) of slice z is computed from level k-1 of
+// slices z-1, z, z+1, each level keeping a ring of its last 3 slices, so no volume-sized
+// temporary exists. Level k covers the output box grown by n - k, clipped to the input box (the
+// volume there); its neighbors lie in level k-1's box or outside the volume, where clamping to
+// that box equals clamping to the volume. Hence bricks equal the whole volume bit for bit.
+template <bool Exponential>
+void Diffusion::run(const ConstBlock& input, const Block& output) const {
+  const Box& in = input.box;
+  const Box& out = output.box;
+  if (out.empty()) return;
+  const int levels = iterations_;
+  std::vector<Box> planes(size_t(levels + 1));
+  std::vector<int64_t> offsets(size_t(levels + 1), 0);
+  int64_t ringFloats = 0;
+  for (int level = 0; level <= levels; ++level) {
+    int64_t reach = levels - level;
+    planes[size_t(level)] = planeOf(level == 0 ? in : out.grown({reach, reach, reach}).intersected(in));
+    offsets[size_t(level)] = ringFloats;
+    if (level > 0 && level < levels) ringFloats += 3 * planes[size_t(level)].voxelCount();
   }
+  const int64_t rowFloats = planes[0].size().x + 2;
+  const int64_t slices = out.size().z;
+  const int64_t runs = std::clamp<int64_t>(slices / std::max<int64_t>(16, 2 * levels), 1, 2 * int64_t(threadCount()));
+  parallelFor(0, runs, 1, [&](int64_t runBegin, int64_t runEnd) {
+    float* rings = detail::scratch(detail::ScratchSlot::Ring, size_t(std::max<int64_t>(ringFloats, 1)));
+    float* padded = detail::scratch(detail::ScratchSlot::Row, size_t(rowFloats));
+    std::vector<int64_t> next(size_t(levels + 1));
+    for (int64_t run = runBegin; run < runEnd; ++run) {
+      const int64_t z0 = out.lower.z + slices * run / runs, z1 = out.lower.z + slices * (run + 1) / runs;
+      for (int level = 1; level <= levels; ++level)
+        next[size_t(level)] = std::max(z0 - (levels - level), in.lower.z);
+      // Level `level`'s slice z: the input itself at level 0, else its ring slot.
+      auto sliceOf = [&](int level, int64_t z) -> const float* {
+        if (level == 0) return &input.at(in.lower.x, in.lower.y, z);
+        return rings + offsets[size_t(level)] + ((z - in.lower.z) % 3) * planes[size_t(level)].voxelCount();
+      };
+      auto computeSlice = [&](int level, int64_t z) {
+        const float* below = sliceOf(level - 1, std::max(z - 1, in.lower.z));
+        const float* here = sliceOf(level - 1, z);
+        const float* above = sliceOf(level - 1, std::min(z + 1, in.upper.z - 1));
+        float* target = level == levels ? &output.at(out.lower.x, out.lower.y, z) : const_cast<float*>(sliceOf(level, z));
+        diffuseSlice<Exponential>(below, here, above, planes[size_t(level - 1)], target, planes[size_t(level)], dt_,
+                                  inverseConductanceSquared_, padded);
+      };
+      // Makes level `level` hold slices up to `z`, computing lower levels first as needed.
+      auto ensure = [&](auto& self, int level, int64_t z) -> void {
+        for (int64_t& slice = next[size_t(level)]; slice <= z; ++slice) {
+          if (level > 1) self(self, level - 1, std::min(slice + 1, in.upper.z - 1));
+          computeSlice(level, slice);
+        }
+      };
+      ensure(ensure, levels, z1 - 1);
+    }
+  });
 }
 
 }  // namespace fathom

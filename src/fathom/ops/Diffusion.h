@@ -17,6 +17,8 @@ class Diffusion final : public Operation {
   void compute(const ConstBlock& input, const Block& output) const override;
 
  private:
+  template <bool Exponential>
+  void run(const ConstBlock& input, const Block& output) const;
   int iterations_;
   float dt_;
   float inverseConductanceSquared_;

@@ -15,7 +15,7 @@ const OperationInfo& Equalize::describe() {
       "equalize",
       OperationKind::Global,
       "histogram equalization over the whole input: min + (max - min) * CDF(value)",
-      {ParamSpec{.name = "bins", .type = ParamType::Integer, .defaultValue = 4096.0, .minimum = 2, .maximum = 1 << 20,
+      {ParamSpec{.name = "bins", .type = ParamType::Integer, .defaultValue = 4096.0, .minimum = 2, .maximum = 65536,
                  .help = "number of equal histogram bins over the input's [min, max]"}}};
   return info;
 }

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "fathom/core/Parallel.h"
+#include "fathom/ops/Scratch.h"
 
 namespace fathom {
 
@@ -26,30 +27,33 @@ void GradientMagnitude::compute(const ConstBlock& input, const Block& output) co
   parallelFor(out.lower.z, out.upper.z, 1, [&](int64_t z0, int64_t z1) {
     // Per slice: a = [1,2,1] and b = [-1,0,1] along z over the input plane; then per row the y
     // kernels, then the x kernels on rows padded by one clamped voxel at each end.
-    std::vector<float> smoothZ(size_t(inWidth * inHeight)), deriveZ(size_t(inWidth * inHeight));
-    std::vector<float> rowSmoothY(size_t(inWidth + 2)), rowDeriveY(size_t(inWidth + 2)), rowSmoothYb(size_t(inWidth + 2));
+    float* smoothZ = detail::scratch(detail::ScratchSlot::Plane, size_t(inWidth * inHeight));
+    float* deriveZ = detail::scratch(detail::ScratchSlot::PlaneB, size_t(inWidth * inHeight));
+    float* rowSmoothY = detail::scratch(detail::ScratchSlot::Row, size_t(inWidth + 2));
+    float* rowDeriveY = detail::scratch(detail::ScratchSlot::RowB, size_t(inWidth + 2));
+    float* rowSmoothYb = detail::scratch(detail::ScratchSlot::RowC, size_t(inWidth + 2));
     for (int64_t z = z0; z < z1; ++z) {
       const int64_t zBelow = std::max(z - 1, in.lower.z), zAbove = std::min(z + 1, in.upper.z - 1);
       for (int64_t y = in.lower.y; y < in.upper.y; ++y) {
         const float* below = &input.at(in.lower.x, y, zBelow);
         const float* here = &input.at(in.lower.x, y, z);
         const float* above = &input.at(in.lower.x, y, zAbove);
-        float* a = &smoothZ[size_t((y - in.lower.y) * inWidth)];
-        float* b = &deriveZ[size_t((y - in.lower.y) * inWidth)];
+        float* a = smoothZ + (y - in.lower.y) * inWidth;
+        float* b = deriveZ + (y - in.lower.y) * inWidth;
         for (int64_t i = 0; i < inWidth; ++i) {
           a[i] = below[i] + 2 * here[i] + above[i];
           b[i] = above[i] - below[i];
         }
       }
       for (int64_t y = out.lower.y; y < out.upper.y; ++y) {
-        auto planeRow = [&](std::vector<float>& plane, int64_t row) {
-          return plane.data() + (std::clamp(row, in.lower.y, in.upper.y - 1) - in.lower.y) * inWidth;
+        auto planeRow = [&](const float* plane, int64_t row) {
+          return plane + (std::clamp(row, in.lower.y, in.upper.y - 1) - in.lower.y) * inWidth;
         };
         const float *aSouth = planeRow(smoothZ, y - 1), *aHere = planeRow(smoothZ, y), *aNorth = planeRow(smoothZ, y + 1);
         const float *bSouth = planeRow(deriveZ, y - 1), *bHere = planeRow(deriveZ, y), *bNorth = planeRow(deriveZ, y + 1);
-        float* sa = rowSmoothY.data() + 1;
-        float* da = rowDeriveY.data() + 1;
-        float* sb = rowSmoothYb.data() + 1;
+        float* sa = rowSmoothY + 1;
+        float* da = rowDeriveY + 1;
+        float* sb = rowSmoothYb + 1;
         for (int64_t i = 0; i < inWidth; ++i) {
           sa[i] = aSouth[i] + 2 * aHere[i] + aNorth[i];
           da[i] = aNorth[i] - aSouth[i];

@@ -60,8 +60,32 @@ double IntensityTable::apply(double value) const {
 void IntensityTable::apply(std::span<const float> input, std::span<float> output) const {
   const int64_t count = int64_t(std::min(input.size(), output.size()));
   parallelFor(0, count, 1 << 16, [&](int64_t begin, int64_t end) {
-    for (int64_t index = begin; index < end; ++index) output[size_t(index)] = apply(input[size_t(index)]);
+    applyRow(input.data() + begin, output.data() + begin, end - begin);
   });
+}
+
+void IntensityTable::applyRow(const float* input, float* output, int64_t count) const {
+  const size_t size = points_.size();
+  if (size == 0) {
+    std::copy(input, input + count, output);
+    return;
+  }
+  if (size > 16) {
+    for (int64_t index = 0; index < count; ++index) output[index] = apply(input[index]);
+    return;
+  }
+  // Small tables: the segment is the number of inner breakpoints <= value, found without
+  // branches; then the same formula as apply(double), so both give identical floats.
+  const double first = points_.front()[0], last = points_.back()[0];
+  for (int64_t index = 0; index < count; ++index) {
+    const double value = input[index];
+    size_t segment = 0;
+    for (size_t point = 1; point + 1 < size; ++point) segment += points_[point][0] <= value;
+    double mapped = points_[segment][1] + (value - points_[segment][0]) * slopes_[segment];
+    mapped = value < first ? points_.front()[1] : mapped;
+    mapped = value >= last ? points_.back()[1] : mapped;
+    output[index] = std::isnan(value) ? float(value) : float(mapped);
+  }
 }
 
 IntensityTable IntensityTable::compose(const IntensityTable& first, const IntensityTable& second) {

@@ -28,6 +28,8 @@ class IntensityTable {
   float apply(float value) const { return float(apply(double(value))); }
   // output[i] = apply(input[i]); input and output may be the same span.
   void apply(std::span<const float> input, std::span<float> output) const;
+  // The same for one row, on the calling thread (for kernels that are already parallel).
+  void applyRow(const float* input, float* output, int64_t count) const;
 
   // The table of `second` applied after `first` (second ∘ first), exact up to double rounding.
   static IntensityTable compose(const IntensityTable& first, const IntensityTable& second);

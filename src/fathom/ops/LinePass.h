@@ -1,85 +1,73 @@
 #pragma once
-// One 1D pass of a separable neighborhood operation along an axis: the building block of
-// gaussian, mean, dilate/erode and the Sobel gradient. Internal to ops/.
+// Separable neighborhood operations (gaussian, mean, dilate/erode) as three 1D passes, streamed
+// through a ring of slices so that no volume-sized temporary is ever allocated. Internal to ops/.
 //
 // A line kernel sees, for one output row of n voxels along x, the 2r+1 taps of the pass:
 // taps[d][i] is the input at offset d - r along the pass axis from output voxel i, already clamped
 // to the source box (== clamped to the volume, see Operation::compute). Kernels loop over d outside
-// and i inside, so the compiler vectorizes the inner loop over contiguous x.
+// and i inside, so the compiler vectorizes the inner loop over contiguous x. Every output voxel is
+// computed by the same arithmetic whatever the box, so bricks equal the whole volume bit for bit.
 #include <algorithm>
 #include <cstdint>
 #include <vector>
 
 #include "fathom/core/Parallel.h"
+#include "fathom/ops/Scratch.h"
 #include "fathom/volume/Block.h"
 
 namespace fathom::detail {
 
-// Writes every row of dst.box. Along the two other axes dst.box must lie inside src.box; along
-// `axis`, src.box must cover dst.box grown by `radius` clipped to the volume.
-template <class LineKernel>
-void linePass(const ConstBlock& src, const Block& dst, int axis, int64_t radius, const LineKernel& kernel) {
-  const Box& out = dst.box;
-  if (out.empty()) return;
-  const int64_t width = out.size().x;
-  const int64_t taps = 2 * radius + 1;
-  // Tasks are (y chunk, z chunk) tiles; inside a tile z varies slowest so that a z pass reuses the
-  // source rows of the previous slice while they are still in cache.
-  const int64_t rowsPerTile = 8, slicesPerTile = 16;
-  const int64_t tilesY = (out.size().y + rowsPerTile - 1) / rowsPerTile;
-  const int64_t tilesZ = (out.size().z + slicesPerTile - 1) / slicesPerTile;
-  parallelFor(0, tilesY * tilesZ, 1, [&](int64_t tileBegin, int64_t tileEnd) {
-    std::vector<const float*> tapRows(static_cast<size_t>(taps));
-    std::vector<float> padded(axis == 0 ? size_t(width + 2 * radius) : 0);
-    for (int64_t tile = tileBegin; tile < tileEnd; ++tile) {
-      const int64_t y0 = out.lower.y + (tile % tilesY) * rowsPerTile, y1 = std::min(out.upper.y, y0 + rowsPerTile);
-      const int64_t z0 = out.lower.z + (tile / tilesY) * slicesPerTile, z1 = std::min(out.upper.z, z0 + slicesPerTile);
-      for (int64_t z = z0; z < z1; ++z)
-        for (int64_t y = y0; y < y1; ++y) {
-          if (axis == 0) {
-            const float* row = &src.at(src.box.lower.x, y, z);
-            for (int64_t i = 0; i < width + 2 * radius; ++i) {
-              int64_t x = std::clamp(out.lower.x - radius + i, src.box.lower.x, src.box.upper.x - 1);
-              padded[size_t(i)] = row[x - src.box.lower.x];
-            }
-            for (int64_t d = 0; d < taps; ++d) tapRows[size_t(d)] = padded.data() + d;
-          } else {
-            for (int64_t d = 0; d < taps; ++d) {
-              int64_t ty = y, tz = z;
-              if (axis == 1) ty = std::clamp(y + d - radius, src.box.lower.y, src.box.upper.y - 1);
-              else tz = std::clamp(z + d - radius, src.box.lower.z, src.box.upper.z - 1);
-              tapRows[size_t(d)] = &src.at(out.lower.x, ty, tz);
-            }
-          }
-          kernel(tapRows.data(), &dst.at(out.lower.x, y, z), width);
-        }
-    }
-  });
-}
-
-// A box holding `box` with its extent along `axis` replaced by `along`'s.
-inline Box withAxisOf(const Box& box, const Box& along, int axis) {
-  Box result = box;
-  result.lower[axis] = along.lower[axis];
-  result.upper[axis] = along.upper[axis];
-  return result;
-}
-
-// Runs three passes x, y, z (each kernel a function of the axis) from input to output, through two
-// temporary blocks: x over (out.x, in.y, in.z), y over (out.x, out.y, in.z), z into output.
+// Runs passes x, y (per input slice) and z (from a ring of 2rz+1 filtered slices) from input to
+// output; kernelFor(axis) returns the line kernel of that axis.
 template <class KernelForAxis>
 void separablePasses(const ConstBlock& input, const Block& output, Index3 radius, const KernelForAxis& kernelFor) {
   const Box& in = input.box;
   const Box& out = output.box;
-  Box boxX = withAxisOf(in, out, 0);
-  std::vector<float> bufferX(size_t(boxX.voxelCount()));
-  Block blockX{boxX, bufferX.data()};
-  linePass(input, blockX, 0, radius.x, kernelFor(0));
-  Box boxY = withAxisOf(boxX, out, 1);
-  std::vector<float> bufferY(size_t(boxY.voxelCount()));
-  Block blockY{boxY, bufferY.data()};
-  linePass(asConst(blockX), blockY, 1, radius.y, kernelFor(1));
-  linePass(asConst(blockY), output, 2, radius.z, kernelFor(2));
+  if (out.empty()) return;
+  const auto kernelX = kernelFor(0);
+  const auto kernelY = kernelFor(1);
+  const auto kernelZ = kernelFor(2);
+  const int64_t width = out.size().x, height = out.size().y, inHeight = in.size().y;
+  const int64_t ringSize = 2 * radius.z + 1;
+  const int64_t sliceSize = width * height;
+  // Each task streams a run of output slices; runs are long enough that recomputing the 2rz
+  // filtered slices around each run costs little.
+  const int64_t slices = out.size().z;
+  const int64_t runs = std::clamp<int64_t>(slices / std::max<int64_t>(16, 4 * radius.z), 1, 2 * int64_t(threadCount()));
+  parallelFor(0, runs, 1, [&](int64_t runBegin, int64_t runEnd) {
+    for (int64_t run = runBegin; run < runEnd; ++run) {
+      const int64_t z0 = out.lower.z + slices * run / runs, z1 = out.lower.z + slices * (run + 1) / runs;
+      float* ring = scratch(ScratchSlot::Ring, size_t(ringSize * sliceSize));
+      float* passX = scratch(ScratchSlot::Plane, size_t(width * inHeight));
+      float* padded = scratch(ScratchSlot::Row, size_t(width + 2 * radius.x));
+      std::vector<const float*> taps(size_t(2 * std::max({radius.x, radius.y, radius.z}) + 1));
+      auto slot = [&](int64_t z) { return ring + ((z - in.lower.z) % ringSize) * sliceSize; };
+      const int64_t first = std::max(z0 - radius.z, in.lower.z);
+      int64_t next = first;  // next input slice to filter in x and y
+      for (int64_t z = z0; z < z1; ++z) {
+        for (const int64_t last = std::min(z + radius.z, in.upper.z - 1); next <= last; ++next) {
+          for (int64_t y = in.lower.y; y < in.upper.y; ++y) {
+            const float* row = &input.at(in.lower.x, y, next);
+            for (int64_t i = 0; i < width + 2 * radius.x; ++i)
+              padded[i] = row[std::clamp(out.lower.x - radius.x + i, in.lower.x, in.upper.x - 1) - in.lower.x];
+            for (int64_t d = 0; d <= 2 * radius.x; ++d) taps[size_t(d)] = padded + d;
+            kernelX(taps.data(), passX + (y - in.lower.y) * width, width);
+          }
+          float* target = slot(next);
+          for (int64_t y = out.lower.y; y < out.upper.y; ++y) {
+            for (int64_t d = 0; d <= 2 * radius.y; ++d)
+              taps[size_t(d)] = passX + (std::clamp(y + d - radius.y, in.lower.y, in.upper.y - 1) - in.lower.y) * width;
+            kernelY(taps.data(), target + (y - out.lower.y) * width, width);
+          }
+        }
+        for (int64_t y = 0; y < height; ++y) {
+          for (int64_t d = 0; d <= 2 * radius.z; ++d)
+            taps[size_t(d)] = slot(std::clamp(z + d - radius.z, in.lower.z, in.upper.z - 1)) + y * width;
+          kernelZ(taps.data(), &output.at(out.lower.x, out.lower.y + y, z), width);
+        }
+      }
+    }
+  });
 }
 
 }  // namespace fathom::detail

@@ -1,9 +1,11 @@
 #include "fathom/ops/Median.h"
 
 #include <algorithm>
+#include <set>
 #include <vector>
 
 #include "fathom/core/Parallel.h"
+#include "fathom/ops/Scratch.h"
 
 namespace fathom {
 
@@ -17,28 +19,114 @@ const OperationInfo& Median::describe() {
   return info;
 }
 
-Median::Median(ParamSet params, const SourceInfo&) : size_(params.integer("size")) { params_ = std::move(params); }
+namespace {
+constexpr int lanes = 16;
+
+// Wire contents while folding the padding away: a slot holding a real value, or a constant.
+constexpr int minusInfinity = -1, plusInfinity = -2;
+}  // namespace
+
+Median::Median(ParamSet params, const SourceInfo&) : size_(params.integer("size")) {
+  params_ = std::move(params);
+  const int count = size_ * size_ * size_;
+  int wires = 1;
+  while (wires < count) wires *= 2;
+  // Pad with as many -inf below as +inf above (one more +inf when odd): the median of the real
+  // values is then wire (count - 1) / 2 + padBelow of the sorted wires.
+  const int padBelow = (wires - count) / 2;
+  const int target = (count - 1) / 2 + padBelow;
+  std::vector<int> content(static_cast<size_t>(wires));
+  for (int wire = 0; wire < wires; ++wire)
+    content[size_t(wire)] = wire < count ? wire : wire < count + padBelow ? minusInfinity : plusInfinity;
+  // Batcher's odd-even merge sort; comparators touching a constant only move wires around.
+  std::vector<CompareExchange> forward;
+  for (int p = 1; p < wires; p <<= 1)
+    for (int k = p; k >= 1; k >>= 1)
+      for (int j = k % p; j <= wires - 1 - k; j += 2 * k)
+        for (int i = 0; i <= std::min(k - 1, wires - j - k - 1); ++i) {
+          if ((i + j) / (2 * p) != (i + j + k) / (2 * p)) continue;
+          int& low = content[size_t(i + j)];
+          int& high = content[size_t(i + j + k)];
+          if (low >= 0 && high >= 0) {
+            forward.push_back({uint16_t(low), uint16_t(high)});
+          } else if (low == plusInfinity || high == minusInfinity) {
+            std::swap(low, high);
+          }
+        }
+  medianSlot_ = content[size_t(target)];
+  // Keep only what the median depends on, walking backwards from it.
+  std::vector<bool> needed(size_t(count), false);
+  needed[size_t(medianSlot_)] = true;
+  for (auto exchange = forward.rbegin(); exchange != forward.rend(); ++exchange) {
+    if (!needed[exchange->low] && !needed[exchange->high]) continue;
+    needed[exchange->low] = needed[exchange->high] = true;
+    network_.push_back(*exchange);
+  }
+  std::reverse(network_.begin(), network_.end());
+}
 
 void Median::compute(const ConstBlock& input, const Block& output) const {
   const Box& in = input.box;
   const Box& out = output.box;
-  const int64_t half = size_ / 2;
-  const size_t count = size_t(size_) * size_ * size_;
-  parallelFor(out.lower.z, out.upper.z, 1, [&](int64_t z0, int64_t z1) {
-    std::vector<float> window(count);
-    for (int64_t z = z0; z < z1; ++z)
-      for (int64_t y = out.lower.y; y < out.upper.y; ++y)
-        for (int64_t x = out.lower.x; x < out.upper.x; ++x) {
-          size_t index = 0;
-          for (int64_t dz = -half; dz <= half; ++dz)
-            for (int64_t dy = -half; dy <= half; ++dy)
-              for (int64_t dx = -half; dx <= half; ++dx)
-                window[index++] = input.at(std::clamp(x + dx, in.lower.x, in.upper.x - 1),
-                                           std::clamp(y + dy, in.lower.y, in.upper.y - 1),
-                                           std::clamp(z + dz, in.lower.z, in.upper.z - 1));
-          std::nth_element(window.begin(), window.begin() + count / 2, window.end());
-          output.at(x, y, z) = window[count / 2];
+  if (out.empty()) return;
+  const int64_t half = size_ / 2, size = size_;
+  const int64_t width = out.size().x, inHeight = in.size().y;
+  // Input rows padded along x by clamping, long enough for the last group of 16 lanes.
+  const int64_t groups = (width + lanes - 1) / lanes;
+  const int64_t paddedWidth = groups * lanes + 2 * half;
+  const int64_t paddedSlice = paddedWidth * inHeight;
+  const int64_t slices = out.size().z;
+  const int64_t runs = std::clamp<int64_t>(slices / 8, 1, 4 * int64_t(threadCount()));
+  const int count = size_ * size_ * size_;
+  parallelFor(0, runs, 1, [&](int64_t runBegin, int64_t runEnd) {
+    float* ring = detail::scratch(detail::ScratchSlot::Ring, size_t(size * paddedSlice));
+    alignas(64) float values[343][lanes];
+    std::vector<const float*> rows(size_t(size * size));
+    for (int64_t run = runBegin; run < runEnd; ++run) {
+      const int64_t z0 = out.lower.z + slices * run / runs, z1 = out.lower.z + slices * (run + 1) / runs;
+      auto slot = [&](int64_t z) { return ring + ((z - in.lower.z) % size) * paddedSlice; };
+      int64_t next = std::max(z0 - half, in.lower.z);
+      for (int64_t z = z0; z < z1; ++z) {
+        for (const int64_t last = std::min(z + half, in.upper.z - 1); next <= last; ++next) {
+          float* target = slot(next);
+          for (int64_t y = in.lower.y; y < in.upper.y; ++y) {
+            const float* row = &input.at(in.lower.x, y, next);
+            float* padded = target + (y - in.lower.y) * paddedWidth;
+            for (int64_t i = 0; i < paddedWidth; ++i)
+              padded[i] = row[std::clamp(out.lower.x - half + i, in.lower.x, in.upper.x - 1) - in.lower.x];
+          }
         }
+        for (int64_t y = out.lower.y; y < out.upper.y; ++y) {
+          for (int64_t dz = 0; dz < size; ++dz)
+            for (int64_t dy = 0; dy < size; ++dy) {
+              const int64_t sourceY = std::clamp(y + dy - half, in.lower.y, in.upper.y - 1) - in.lower.y;
+              rows[size_t(dz * size + dy)] = slot(std::clamp(z + dz - half, in.lower.z, in.upper.z - 1)) + sourceY * paddedWidth;
+            }
+          float* result = &output.at(out.lower.x, y, z);
+          for (int64_t group = 0; group < groups; ++group) {
+            const int64_t x0 = group * lanes;
+            int element = 0;
+            for (int64_t row = 0; row < size * size; ++row)
+              for (int64_t dx = 0; dx < size; ++dx, ++element) {
+                const float* source = rows[size_t(row)] + x0 + dx;
+                for (int lane = 0; lane < lanes; ++lane) values[element][lane] = source[lane];
+              }
+            for (const CompareExchange& exchange : network_) {
+              float* low = values[exchange.low];
+              float* high = values[exchange.high];
+              for (int lane = 0; lane < lanes; ++lane) {
+                float a = low[lane], b = high[lane];
+                low[lane] = std::min(a, b);
+                high[lane] = std::max(a, b);
+              }
+            }
+            const int64_t valid = std::min<int64_t>(lanes, width - x0);
+            for (int64_t lane = 0; lane < valid; ++lane) result[x0 + lane] = values[medianSlot_][lane];
+          }
+        }
+      }
+    }
+    (void)count;
   });
 }
 

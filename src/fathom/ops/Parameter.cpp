@@ -55,7 +55,8 @@ std::string describeRange(const ParamSpec& spec) {
     case ParamType::Integer:
     case ParamType::Number: {
       std::string prefix = spec.type == ParamType::Integer ? (spec.oddOnly ? "odd integer in " : "integer in ") : "";
-      return prefix + (spec.minimumExclusive ? "(" : "[") + formatNumber(spec.minimum) + ", " +
+      bool openBelow = spec.minimumExclusive || std::isinf(spec.minimum);
+      return prefix + (openBelow ? "(" : "[") + formatNumber(spec.minimum) + ", " +
              formatNumber(spec.maximum) + (std::isinf(spec.maximum) ? ")" : "]") + unit;
     }
   }

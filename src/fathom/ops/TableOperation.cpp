@@ -10,9 +10,7 @@ void TableOperation::compute(const ConstBlock& input, const Block& output) const
   parallelFor(out.lower.z, out.upper.z, 1, [&](int64_t z0, int64_t z1) {
     for (int64_t z = z0; z < z1; ++z)
       for (int64_t y = out.lower.y; y < out.upper.y; ++y) {
-        const float* source = &input.at(out.lower.x, y, z);
-        float* target = &output.at(out.lower.x, y, z);
-        for (int64_t x = 0; x < width; ++x) target[x] = table_.apply(source[x]);
+        table_.applyRow(&input.at(out.lower.x, y, z), &output.at(out.lower.x, y, z), width);
       }
   });
 }

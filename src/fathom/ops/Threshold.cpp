@@ -50,6 +50,7 @@ void Threshold::compute(const ConstBlock& input, const Block& output) const {
   const int64_t width = out.size().x;
   const float low = float(low_), high = float(high_);
   const bool exactBounds = double(low) == low_ && double(high) == high_;
+  const float background = background_;
   parallelFor(out.lower.z, out.upper.z, 1, [&](int64_t z0, int64_t z1) {
     for (int64_t z = z0; z < z1; ++z)
       for (int64_t y = out.lower.y; y < out.upper.y; ++y) {
@@ -58,7 +59,7 @@ void Threshold::compute(const ConstBlock& input, const Block& output) const {
         if (exactBounds) {
           for (int64_t x = 0; x < width; ++x) {
             float value = source[x];
-            target[x] = value >= low && value <= high ? value : background_;
+            target[x] = value >= low && value <= high ? value : background;
           }
         } else {
           for (int64_t x = 0; x < width; ++x) target[x] = mapValue(source[x]);

@@ -1,0 +1,11 @@
+# The ITK peer of bench_ops, built by scripts/bench-ops.sh only (libinsighttoolkit5-dev is large and
+# is not a dependency of fathom itself).
+cmake_minimum_required(VERSION 3.25)
+project(fathom_itk_peer CXX)
+set(CMAKE_CXX_STANDARD 17)
+find_package(ITK REQUIRED COMPONENTS ITKCommon ITKSmoothing ITKImageFilterBase ITKImageFeature
+             ITKAnisotropicSmoothing ITKMathematicalMorphology ITKImageIntensity ITKImageGradient)
+include(${ITK_USE_FILE})
+add_executable(itk_ops itk_ops.cpp)
+target_compile_options(itk_ops PRIVATE -O3 -march=native)
+target_link_libraries(itk_ops PRIVATE ${ITK_LIBRARIES})

@@ -1,0 +1,63 @@
+#!/usr/bin/env bash
+# Benchmarks fathom's operations against ITK and scipy.ndimage in the same run and prints ratios.
+# Installs the peers' packages (python3-scipy, libinsighttoolkit5-dev: large, needed only here),
+# builds bench_ops and the ITK peer (bench/peers/itk_ops.cpp), runs all three on a 256³ float32
+# volume. Usage: scripts/bench-ops.sh [--slow]   (--slow adds ITK median radius 2 and scipy's
+# median, which take tens of seconds). Environment: BUILD_DIR (default build-bench), EDGE (256).
+set -euo pipefail
+root="$(cd "$(dirname "$0")/.." && pwd)"
+build="${BUILD_DIR:-$root/build-bench}"
+edge="${EDGE:-256}"
+slow="${1:-}"
+threads="$(nproc)"
+
+need=()
+for package in python3-scipy libinsighttoolkit5-dev libbenchmark-dev; do
+  dpkg-query -W -f='${Status}' "$package" 2>/dev/null | grep -q "install ok installed" || need+=("$package")
+done
+if ((${#need[@]})); then
+  echo "installing ${need[*]}" >&2
+  DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends "${need[@]}" >&2
+fi
+
+cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release -DFATHOM_BUILD_TESTS=OFF >/dev/null
+cmake --build "$build" -j"$threads" --target bench_ops >&2
+cmake -S "$root/bench/peers" -B "$build/peers" -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build "$build/peers" -j"$threads" >&2
+
+out="$build/bench-results"
+mkdir -p "$out"
+echo "fathom (1 and $threads threads)..." >&2
+FATHOM_BENCH_EDGE="$edge" "$build/bench/bench_ops" --benchmark_format=json --benchmark_out="$out/fathom.json" \
+  --benchmark_out_format=json >/dev/null
+echo "ITK ($threads threads)..." >&2
+"$build/peers/itk_ops" "$threads" "$edge" $slow >"$out/itk.json"
+echo "scipy (1 thread)..." >&2
+/usr/bin/python3 "$root/bench/peers/scipy_ops.py" "$edge" $slow >"$out/scipy.json"
+
+/usr/bin/python3 - "$out" "$threads" <<'PY'
+import json, sys, re
+out, threads = sys.argv[1], int(sys.argv[2])
+fathom = {}
+for b in json.load(open(f"{out}/fathom.json"))["benchmarks"]:
+    m = re.match(r"runOperation/([^/]+)/threads:(\d+)", b["name"])
+    if m:
+        fathom.setdefault(m.group(1), {})[int(m.group(2))] = b["real_time"] / 1000.0  # ms -> s
+itk = json.load(open(f"{out}/itk.json"))
+scipy = json.load(open(f"{out}/scipy.json"))
+memory = fathom.get("memory_pass", {}).get(threads)
+peer_names = {"laplacian_sharpen": "laplacian"}
+print(f"{'operation':<22}{'1 thread':>10}{str(threads)+' threads':>11}{'scaling':>9}{'x pass':>8}{'ITK':>9}{'ITK/f':>8}{'scipy':>9}{'scipy/f':>8}")
+for name, times in fathom.items():
+    one, all_ = times.get(1), times.get(threads, times.get(1))
+    peer = peer_names.get(name, name)
+    row = f"{name:<22}{one*1e3:>9.1f}m{all_*1e3:>10.1f}m{one/all_:>8.2f}x"
+    row += f"{all_/memory:>7.1f}x" if memory and name != "memory_pass" else f"{'':>8}"
+    row += f"{itk[peer]*1e3:>8.0f}m{itk[peer]/all_:>7.1f}x" if peer in itk else f"{'':>17}"
+    row += f"{scipy[peer]*1e3:>8.0f}m{scipy[peer]/all_:>7.1f}x" if peer in scipy else ""
+    print(row)
+if "discrete_gaussian_sigma1.5" in itk:
+    print(f"(ITK DiscreteGaussian sigma 1.5: {itk['discrete_gaussian_sigma1.5']*1e3:.0f} ms)")
+print("times in ms (m); ITK/f and scipy/f: how many times faster fathom is at all threads;")
+print("x pass: fathom's time over one parallel read+write pass of the volume (memory_pass)")
+PY

@@ -1,0 +1,24 @@
+#pragma once
+// Per-thread scratch memory for the kernels' row and slice buffers, reused across calls.
+// Why not plain vectors: fresh large allocations are mmapped and every first touch of a page
+// faults; on virtual machines (this one included) those faults cost more than the kernels
+// themselves. Only leaf task bodies (which never wait on other tasks) may hold a scratch buffer,
+// so a thread can never re-enter a buffer it is using. Internal to ops/.
+#include <array>
+#include <cstddef>
+#include <vector>
+
+namespace fathom::detail {
+
+enum class ScratchSlot { Row, RowB, RowC, Plane, PlaneB, Ring, Ring2, Count };
+
+// A buffer of at least `count` floats, private to the calling thread until it asks for the same
+// slot again. Contents are unspecified.
+inline float* scratch(ScratchSlot slot, size_t count) {
+  thread_local std::array<std::vector<float>, size_t(ScratchSlot::Count)> buffers;
+  auto& buffer = buffers[size_t(slot)];
+  if (buffer.size() < count) buffer.resize(count);
+  return buffer.data();
+}
+
+}  // namespace fathom::detail
