@@ -13,11 +13,13 @@ void InputOptions::add(CLI::App& command) {
   command.add_option("--endian", endian, "raw: byte order")->check(CLI::IsMember({"little", "big"}));
   command.add_option("--header-bytes", headerBytes, "raw: bytes to skip at the start");
   command.add_option("--channels", channels, "raw: interleaved channels per voxel")->check(CLI::PositiveNumber);
+  command.add_option("--series", series, "DICOM folder with several series: the SeriesInstanceUID (or index) to read");
 }
 
 ReadOptions InputOptions::readOptions() const {
   ReadOptions options;
   options.format = format;
+  options.series = series;
   bool anyRaw = !dims.empty() || !type.empty();
   if (anyRaw) {
     if (dims.size() != 3 || type.empty())

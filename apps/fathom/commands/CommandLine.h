@@ -20,6 +20,7 @@ struct InputOptions {
   std::string endian = "little";
   uint64_t headerBytes = 0;
   int channels = 1;
+  std::string series;  // DICOM folders with several series
 
   void add(CLI::App& command);
   ReadOptions readOptions() const;  // throws ParameterError on inconsistent raw options

@@ -21,6 +21,10 @@ void checkComplete(uint64_t produced, uint64_t maxBytes, bool exact, const std::
                      " bytes, expected " + std::to_string(maxBytes));
 }
 
+uint64_t initialCapacity(uint64_t compressedBytes, uint64_t maxBytes) {
+  return std::min<uint64_t>(maxBytes, std::max<uint64_t>(uint64_t(1) << 16, compressedBytes * 8));
+}
+
 }  // namespace
 
 bool looksGzipped(std::span<const uint8_t> bytes) {
@@ -30,7 +34,9 @@ bool looksGzipped(std::span<const uint8_t> bytes) {
 std::vector<uint8_t> inflateBytes(std::span<const uint8_t> compressed, uint64_t maxBytes, bool exact,
                                   const std::string& what) {
   checkAllocation(maxBytes, what);
-  std::vector<uint8_t> output(static_cast<size_t>(maxBytes));
+  // Grow with the output actually produced: a short stream that claims a huge size must not make
+  // us commit the memory first.
+  std::vector<uint8_t> output(static_cast<size_t>(initialCapacity(compressed.size(), maxBytes)));
   z_stream stream{};
   // 15 + 32: accept a zlib or a gzip header.
   if (inflateInit2(&stream, 15 + 32) != Z_OK) throw Error(what + ": cannot initialize zlib");
@@ -44,7 +50,8 @@ std::vector<uint8_t> inflateBytes(std::span<const uint8_t> compressed, uint64_t 
       stream.avail_in = unsigned(take);
       consumed += take;
     }
-    uint64_t room = std::min<uint64_t>(kChunk, maxBytes - produced);
+    if (produced == output.size()) output.resize(size_t(std::min<uint64_t>(maxBytes, output.size() * 2)));
+    uint64_t room = std::min<uint64_t>(kChunk, output.size() - produced);
     stream.next_out = output.data() + produced;
     stream.avail_out = unsigned(room);
     status = inflate(&stream, Z_NO_FLUSH);
@@ -74,7 +81,7 @@ std::vector<uint8_t> inflateBytes(std::span<const uint8_t> compressed, uint64_t 
 std::vector<uint8_t> bunzip2Bytes(std::span<const uint8_t> compressed, uint64_t maxBytes, bool exact,
                                   const std::string& what) {
   checkAllocation(maxBytes, what);
-  std::vector<uint8_t> output(static_cast<size_t>(maxBytes));
+  std::vector<uint8_t> output(static_cast<size_t>(initialCapacity(compressed.size(), maxBytes)));
   bz_stream stream{};
   if (BZ2_bzDecompressInit(&stream, 0, 0) != BZ_OK) throw Error(what + ": cannot initialize bzip2");
   uint64_t consumed = 0, produced = 0;
@@ -86,7 +93,8 @@ std::vector<uint8_t> bunzip2Bytes(std::span<const uint8_t> compressed, uint64_t 
       stream.avail_in = unsigned(take);
       consumed += take;
     }
-    uint64_t room = std::min<uint64_t>(kChunk, maxBytes - produced);
+    if (produced == output.size()) output.resize(size_t(std::min<uint64_t>(maxBytes, output.size() * 2)));
+    uint64_t room = std::min<uint64_t>(kChunk, output.size() - produced);
     stream.next_out = reinterpret_cast<char*>(output.data() + produced);
     stream.avail_out = unsigned(room);
     int status = BZ2_bzDecompress(&stream);

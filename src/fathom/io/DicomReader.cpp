@@ -211,7 +211,6 @@ Volume readDicomSeries(const std::vector<std::filesystem::path>& files, const st
         else throw InputError(name + ": DICOM slices share one position; the series cannot be stacked");
       }
       grid.unit = "mm";
-      volume = allocateVolume(grid, samples, type, name);
     } else if (width != grid.dims.x || height != grid.dims.y || dicomType(format, file) != type ||
                format.GetSamplesPerPixel() != samples) {
       throw InputError(file + ": slice is " + std::to_string(width) + " x " + std::to_string(height) + " " +
@@ -232,6 +231,7 @@ Volume readDicomSeries(const std::vector<std::filesystem::path>& files, const st
     uint64_t length = image.GetBufferLength();
     requirePayload(length, expected, file);
     checkAllocation(length, file);
+    if (!volume) volume = allocateVolume(grid, samples, type, name);
     buffer.resize(size_t(length));
     if (!image.GetBuffer(buffer.data())) throw InputError(file + ": cannot decode the DICOM pixel data");
     std::span<const uint8_t> bytes(reinterpret_cast<const uint8_t*>(buffer.data()), size_t(expected));

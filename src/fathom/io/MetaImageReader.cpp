@@ -214,7 +214,6 @@ Volume readMetaImage(const std::filesystem::path& path) {
     throw InputError(file + ": " + std::to_string(names.size()) + " data files cannot split the data evenly");
   uint64_t perFile = expected / names.size();
   std::vector<uint8_t> payload;
-  payload.reserve(size_t(expected));
   for (const auto& name : names) {
     std::filesystem::path dataPath = std::filesystem::path(name).is_absolute() ? std::filesystem::path(name)
                                                                               : path.parent_path() / name;

@@ -400,7 +400,6 @@ Volume readNrrd(const std::filesystem::path& path) {
   }
   uint64_t perFile = expected / files;
   std::vector<uint8_t> payload;
-  payload.reserve(size_t(expected));
   auto folder = path.parent_path();
   for (const auto& name : header.dataFiles) {
     std::filesystem::path dataPath = std::filesystem::path(name).is_absolute() ? std::filesystem::path(name) : folder / name;

@@ -101,6 +101,18 @@ void checkUncompressedExtent(TiffHandle& handle, const PageFormat& format) {
                      " bytes of pixels but its strips hold " + std::to_string(total));
 }
 
+// Bytes the current page's strips or tiles occupy in the file.
+uint64_t pageStoredBytes(TiffHandle& handle) {
+  TIFF* tiff = handle.get();
+  bool tiled = TIFFIsTiled(tiff);
+  uint64_t* counts = nullptr;
+  if (!TIFFGetField(tiff, tiled ? TIFFTAG_TILEBYTECOUNTS : TIFFTAG_STRIPBYTECOUNTS, &counts) || !counts) return 0;
+  uint32_t pieces = tiled ? TIFFNumberOfTiles(tiff) : TIFFNumberOfStrips(tiff);
+  uint64_t total = 0;
+  for (uint32_t piece = 0; piece < pieces; ++piece) total += std::min<uint64_t>(counts[piece], handle.sourceBytes());
+  return std::min<uint64_t>(total, handle.sourceBytes());
+}
+
 // Reads the current page into `planes` (one per sample, each width*height floats).
 void readPage(TiffHandle& handle, const PageFormat& format, const std::vector<float*>& planes) {
   TIFF* tiff = handle.get();
@@ -243,6 +255,22 @@ Volume decodeOpenTiff(TiffHandle& handle) {
   if (layout.spacingY > 0) grid.spacing.y = layout.spacingY;
   if (layout.spacingZ > 0) grid.spacing.z = layout.spacingZ;
   grid.unit = layout.unit;
+  // Before allocating: the pages must be able to hold what the header promises. Uncompressed
+  // pages are checked exactly (checkUncompressedExtent); compressed ones may expand at most
+  // kMaxCompressionRatio times (deflate's limit is about 1032:1).
+  constexpr uint64_t kMaxCompressionRatio = 10000;
+  uint64_t storedBytes = 0;
+  for (tdir_t directory : pages) {
+    setDirectory(handle, directory);
+    storedBytes += pageStoredBytes(handle);
+  }
+  uint64_t promised = checkedProduct({uint64_t(first.width), uint64_t(first.height), uint64_t(first.samplesPerPixel),
+                                      bytesPerVoxel(first.type), uint64_t(layout.slices), uint64_t(layout.channels)},
+                                     file);
+  uint64_t ratio = first.compression == COMPRESSION_NONE ? 1 : kMaxCompressionRatio;
+  if (storedBytes < promised / ratio)
+    throw InputError(file + ": truncated or inconsistent TIFF: its pages hold " + std::to_string(storedBytes) +
+                     " bytes, too few for " + std::to_string(promised) + " bytes of pixels");
   int64_t channelCount = layout.channels * first.samplesPerPixel;
   if (channelCount > 4096) throw UnsupportedError(file + ": more than 4096 channels");
   Volume volume = allocateVolume(grid, int(channelCount), first.type, file);

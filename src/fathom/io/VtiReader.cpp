@@ -86,7 +86,6 @@ std::vector<uint8_t> decodeBinaryBlock(std::span<const uint8_t> bytes, const Enc
   if (position > bytes.size()) throw InputError(file + ": truncated VTK XML compression header");
   checkAllocation(expected, file);
   std::vector<uint8_t> output;
-  output.reserve(size_t(expected));
   for (uint64_t block = 0; block < blocks; ++block) {
     uint64_t compressedSize = headerValue(bytes, 3 + size_t(block), encoding, file);
     if (compressedSize > bytes.size() - position) throw InputError(file + ": truncated: VTK XML compressed block " + std::to_string(block));
@@ -214,14 +213,10 @@ Volume decodeVti(std::span<const uint8_t> bytes, const std::string& file) {
     VoxelType pieceType = vtiType(array.attribute("type").as_string(""), file);
     int64_t pieceComponents = array.attribute("NumberOfComponents").as_llong(1);
     if (pieceComponents < 1 || pieceComponents > 64) throw InputError(file + ": VTK XML NumberOfComponents out of range");
-    if (!volume) {
-      type = pieceType;
-      components = int(pieceComponents);
-      arrayName = array.attribute("Name").as_string("");
-      volume = allocateVolume(grid, components, type, file);
-    } else if (pieceType != type || pieceComponents != components) {
+    if (volume && (pieceType != type || pieceComponents != components))
       throw InputError(file + ": VTK XML pieces disagree on the array type");
-    }
+    type = pieceType;
+    components = int(pieceComponents);
     Index3 size = extent.size();
     uint64_t expected = payloadBytes(size, components, type, file);
     std::string format = array.attribute("format").as_string("ascii");
@@ -249,6 +244,11 @@ Volume decodeVti(std::span<const uint8_t> bytes, const std::string& file) {
       }
     } else {
       throw UnsupportedError(file + ": VTK XML data format '" + format + "' is not supported");
+    }
+    // Allocate only once the data is known to be there.
+    if (!volume) {
+      arrayName = array.attribute("Name").as_string("");
+      volume = allocateVolume(grid, components, type, file);
     }
     // Copy the piece's rows into place.
     Volume& target = *volume;

@@ -1,0 +1,162 @@
+#!/usr/bin/python3
+"""Writes the fuzz seed corpus: small valid files of each format, a few real headers from
+../shared/data (cut short), and hand-mutated variants (wrong sizes, huge sizes, bad types,
+truncation). Run with Debian's /usr/bin/python3 (numpy, tifffile). Re-running replaces the files."""
+import bz2, gzip, os, struct, zlib, base64, sys
+import numpy as np
+import tifffile
+
+here = os.path.dirname(os.path.abspath(__file__))
+shared = os.path.join(here, '..', '..', '..', 'shared', 'data')
+
+def put(target, name, data):
+    os.makedirs(os.path.join(here, target), exist_ok=True)
+    with open(os.path.join(here, target, name), 'wb') as f:
+        f.write(data if isinstance(data, bytes) else data.encode())
+
+ramp = (np.arange(4 * 3 * 2) * 7 % 251).astype(np.uint16)
+
+# NRRD
+h = 'NRRD0004\ntype: ushort\ndimension: 3\nsizes: 4 3 2\nendian: little\nspacings: 1 2 3\n'
+put('fuzz_nrrd_header', 'raw.nrrd', (h + 'encoding: raw\n\n').encode() + ramp.tobytes())
+put('fuzz_nrrd_header', 'gzip.nrrd', (h + 'encoding: gzip\n\n').encode() + gzip.compress(ramp.tobytes()))
+put('fuzz_nrrd_header', 'bzip2.nrrd', (h + 'encoding: bzip2\n\n').encode() + bz2.compress(ramp.tobytes()))
+put('fuzz_nrrd_header', 'ascii.nrrd', h + 'encoding: ascii\n\n' + ' '.join(map(str, ramp)) + '\n')
+put('fuzz_nrrd_header', 'hex.nrrd', h + 'encoding: hex\n\n' + ramp.byteswap().tobytes().hex() + '\n')
+put('fuzz_nrrd_header', 'vector.nrrd', 'NRRD0005\ntype: float\ndimension: 4\nsizes: 2 4 3 1\nspace: RAS\n'
+    'space directions: none (1,0,0) (0,2,0) (0,0,3)\nspace origin: (1,2,3)\nkinds: vector domain domain domain\n'
+    'endian: big\nencoding: raw\n\n' + '\0' * 96)
+put('fuzz_nrrd_header', 'skips.nrrd', h + 'encoding: raw\nline skip: 1\nbyte skip: 2\n\nline\nxx' + '\1' * 48)
+put('fuzz_nrrd_header', 'byteskip-1.nrrd', (h + 'encoding: raw\nbyte skip: -1\n\n').encode() + b'junk' + ramp.tobytes())
+put('fuzz_nrrd_header', 'mut-huge.nrrd', 'NRRD0004\ntype: float\ndimension: 3\nsizes: 100000 100000 100000\nencoding: gzip\n\n\x1f\x8b')
+put('fuzz_nrrd_header', 'mut-overflow.nrrd', 'NRRD0004\ntype: double\ndimension: 3\nsizes: 4294967296 4294967296 4294967296\nencoding: raw\n\n')
+put('fuzz_nrrd_header', 'mut-truncated.nrrd', (h + 'encoding: raw\n\n').encode() + ramp.tobytes()[:11])
+put('fuzz_nrrd_header', 'mut-type.nrrd', h.replace('ushort', 'block') + 'encoding: raw\n\n')
+put('fuzz_nrrd_header', 'mut-pattern.nrrd', h + 'encoding: raw\ndata file: s%d%s 1 1000000000 1\n')
+quarter = os.path.join(shared, 'vtk-headsq-quarter', 'quarter.nhdr')
+if os.path.exists(quarter):
+    put('fuzz_nrrd_header', 'real-quarter.nhdr', open(quarter, 'rb').read())
+
+# MetaImage
+m = 'ObjectType = Image\nNDims = 3\nDimSize = 4 3 2\nElementSpacing = 1 2 3\nOffset = 1 2 3\nTransformMatrix = 1 0 0 0 1 0 0 0 1\nElementType = MET_USHORT\n'
+put('fuzz_metaimage_header', 'raw.mha', (m + 'ElementDataFile = LOCAL\n').encode() + ramp.tobytes())
+z = zlib.compress(ramp.tobytes())
+put('fuzz_metaimage_header', 'zlib.mha', (m + f'CompressedData = True\nCompressedDataSize = {len(z)}\nElementDataFile = LOCAL\n').encode() + z)
+put('fuzz_metaimage_header', 'channels.mha', (m.replace('MET_USHORT', 'MET_UCHAR') + 'ElementNumberOfChannels = 2\nElementDataFile = LOCAL\n').encode() + bytes(48))
+put('fuzz_metaimage_header', 'mut-dims.mha', m.replace('4 3 2', '4 3') + 'ElementDataFile = LOCAL\n')
+put('fuzz_metaimage_header', 'mut-huge.mha', m.replace('4 3 2', '99999 99999 99999') + 'CompressedData = True\nElementDataFile = LOCAL\nx\x9c')
+put('fuzz_metaimage_header', 'mut-type.mha', m.replace('MET_USHORT', 'MET_STRING') + 'ElementDataFile = LOCAL\n')
+headmr = os.path.join(shared, 'vtk-headmr', 'HeadMRVolume.mhd')
+if os.path.exists(headmr):
+    put('fuzz_metaimage_header', 'real-headmr.mhd', open(headmr, 'rb').read())
+
+# NIfTI
+def nifti1(datatype, bitpix, data, slope=1.0, big=False):
+    e = '>' if big else '<'
+    hdr = bytearray(352)
+    struct.pack_into(e + 'i', hdr, 0, 348)
+    struct.pack_into(e + '8h', hdr, 40, 3, 4, 3, 2, 1, 1, 1, 1)
+    struct.pack_into(e + 'hh', hdr, 70, datatype, bitpix)
+    struct.pack_into(e + '8f', hdr, 76, 1, 1, 2, 3, 1, 1, 1, 1)
+    struct.pack_into(e + 'fff', hdr, 108, 352, slope, 0)
+    hdr[123] = 2
+    struct.pack_into(e + 'hh', hdr, 252, 1, 1)
+    struct.pack_into(e + '12f', hdr, 280, 1, 0, 0, 0, 0, 2, 0, 0, 0, 0, 3, 0)
+    hdr[344:348] = b'n+1\0'
+    return bytes(hdr) + data
+put('fuzz_nifti_header', 'u16.nii', nifti1(512, 16, ramp.tobytes()))
+put('fuzz_nifti_header', 'be-i16.nii', nifti1(4, 16, ramp.astype('>i2').tobytes(), 2.0, True))
+put('fuzz_nifti_header', 'u16.nii.gz', gzip.compress(nifti1(512, 16, ramp.tobytes())))
+n2 = bytearray(544)
+struct.pack_into('<i8s', n2, 0, 540, b'n+2\0\r\n\x1a\n')
+struct.pack_into('<hh', n2, 12, 2, 8)
+struct.pack_into('<8q', n2, 16, 3, 4, 3, 2, 1, 1, 1, 1)
+struct.pack_into('<8d', n2, 104, 1, 1, 1, 1, 1, 1, 1, 1)
+struct.pack_into('<qd', n2, 168, 544, 1.0)
+put('fuzz_nifti_header', 'nifti2.nii', bytes(n2) + bytes(24))
+put('fuzz_nifti_header', 'mut-truncated.nii', nifti1(512, 16, ramp.tobytes())[:360])
+put('fuzz_nifti_header', 'mut-dims.nii', nifti1(512, 16, b'').replace(struct.pack('<8h', 3, 4, 3, 2, 1, 1, 1, 1), struct.pack('<8h', 7, 32767, 32767, 32767, 32767, 32767, 32767, 32767)))
+put('fuzz_nifti_header', 'mut-type.nii', nifti1(1536, 128, ramp.tobytes()))
+engine = os.path.join(shared, 'ct-engine', 'engine.nii.gz')
+if os.path.exists(engine):
+    put('fuzz_nifti_header', 'real-engine-head.nii', gzip.open(engine).read(2000))
+
+# Legacy VTK
+v = '# vtk DataFile Version 3.0\nseed\n{mode}\nDATASET STRUCTURED_POINTS\nDIMENSIONS 4 3 2\nSPACING 1 2 3\nORIGIN 0 0 0\nPOINT_DATA 24\nSCALARS s unsigned_short 1\nLOOKUP_TABLE default\n'
+put('fuzz_vtk_header', 'ascii.vtk', v.format(mode='ASCII') + ' '.join(map(str, ramp)) + '\n')
+put('fuzz_vtk_header', 'binary.vtk', v.format(mode='BINARY').encode() + ramp.astype('>u2').tobytes())
+put('fuzz_vtk_header', 'vectors.vtk', v.format(mode='BINARY').replace('SCALARS s unsigned_short 1\nLOOKUP_TABLE default', 'VECTORS v float').encode() + bytes(24 * 12))
+put('fuzz_vtk_header', 'mut-count.vtk', v.format(mode='ASCII').replace('POINT_DATA 24', 'POINT_DATA 25') + '1 2 3\n')
+put('fuzz_vtk_header', 'mut-huge.vtk', v.format(mode='ASCII').replace('4 3 2', '100000 100000 100000').replace('POINT_DATA 24', 'POINT_DATA 1000000000000000') + '1\n')
+iron = os.path.join(shared, 'vtk-ironprot', 'ironProt.vtk')
+if os.path.exists(iron):
+    put('fuzz_vtk_header', 'real-ironprot-head.vtk', open(iron, 'rb').read(400))
+
+# VTI
+def vti(attrs, array, appended=b''):
+    head = ('<?xml version="1.0"?>\n<VTKFile type="ImageData" version="1.0" byte_order="LittleEndian" ' + attrs + '>\n'
+            '<ImageData WholeExtent="0 3 0 2 0 1" Origin="0 0 0" Spacing="1 1 1">\n<Piece Extent="0 3 0 2 0 1">\n'
+            '<PointData Scalars="s">' + array + '</PointData>\n</Piece>\n</ImageData>\n')
+    if appended:
+        return head.encode() + b'<AppendedData encoding="raw">_' + appended + b'</AppendedData>\n</VTKFile>\n'
+    return (head + '</VTKFile>\n').encode()
+put('fuzz_vti', 'ascii.vti', vti('', '<DataArray type="UInt16" Name="s" format="ascii">' + ' '.join(map(str, ramp)) + '</DataArray>'))
+raw = ramp.tobytes()
+put('fuzz_vti', 'binary.vti', vti('header_type="UInt32"', '<DataArray type="UInt16" Name="s" format="binary">' +
+                                  base64.b64encode(struct.pack('<I', len(raw)) + raw).decode() + '</DataArray>'))
+blocks = [zlib.compress(raw[:32]), zlib.compress(raw[32:])]
+zhead = struct.pack('<3I', 2, 32, 16) + struct.pack('<2I', *map(len, blocks))
+put('fuzz_vti', 'zlib-binary.vti', vti('compressor="vtkZLibDataCompressor"', '<DataArray type="UInt16" Name="s" format="binary">' +
+                                      base64.b64encode(zhead).decode() + base64.b64encode(b''.join(blocks)).decode() + '</DataArray>'))
+put('fuzz_vti', 'appended-raw.vti', vti('header_type="UInt64"', '<DataArray type="UInt16" Name="s" format="appended" offset="0"/>',
+                                        struct.pack('<Q', len(raw)) + raw))
+put('fuzz_vti', 'mut-blocks.vti', vti('compressor="vtkZLibDataCompressor"', '<DataArray type="UInt16" Name="s" format="binary">' +
+                                     base64.b64encode(struct.pack('<3I', 4000000000, 32, 16)).decode() + '</DataArray>'))
+hydrogen = os.path.join(shared, 'vtk-hydrogen', 'hydrogen.vti')
+if os.path.exists(hydrogen):
+    put('fuzz_vti', 'real-hydrogen-head.vti', open(hydrogen, 'rb').read(3000))
+
+# SLC
+def rle(plane):
+    out = bytearray()
+    for i in range(0, len(plane), 100):
+        chunk = plane[i:i + 100]
+        out += bytes([0x80 | len(chunk)]) + chunk
+    return bytes(out) + b'\0'
+slc = b'11111\n4 3 2 8\n1.0 1.0 1.0\n1 0 0 1\n2 2 X' + bytes(12)
+for z in range(2):
+    plane = bytes(range(z * 12, z * 12 + 12))
+    coded = rle(plane)
+    slc += str(len(coded)).encode() + b' X' + coded
+put('fuzz_slc', 'rle.slc', slc)
+put('fuzz_slc', 'raw.slc', b'11111\n4 3 2 8\n1 1 1\n1 0 0 0\n0 0 X' + b'12 X' + bytes(12) + b'12 X' + bytes(12))
+put('fuzz_slc', 'mut-huge.slc', b'11111\n1000000 1000000 1000000 8\n1 1 1\n1 0 0 1\n0 0 X1 X\x7f')
+put('fuzz_slc', 'mut-runs.slc', b'11111\n4 3 1 8\n1 1 1\n1 0 0 1\n0 0 X3 X\x7f\x05\x00')
+neghip = os.path.join(shared, 'vtk-neghip', 'neghip.slc')
+if os.path.exists(neghip):
+    put('fuzz_slc', 'real-neghip-head.slc', open(neghip, 'rb').read(200))
+
+# TIFF (tifffile)
+import io
+def tif(**kwargs):
+    buffer = io.BytesIO()
+    data = kwargs.pop('data', ramp.reshape(2, 3, 4))
+    kwargs.setdefault('photometric', 'minisblack')
+    tifffile.imwrite(buffer, data, **kwargs)
+    return buffer.getvalue()
+put('fuzz_tiff', 'stack.tif', tif())
+put('fuzz_tiff', 'imagej.tif', tif(imagej=True, resolution=(2.0, 2.0), metadata={'spacing': 3.0, 'unit': 'um'}))
+put('fuzz_tiff', 'hyperstack.tif', tif(data=np.zeros((2, 2, 3, 4), np.uint16), imagej=True, metadata={'axes': 'ZCYX'}))
+put('fuzz_tiff', 'deflate.tif', tif(compression='zlib'))
+put('fuzz_tiff', 'bigtiff.tif', tif(bigtiff=True, byteorder='>'))
+put('fuzz_tiff', 'tiled.tif', tif(data=np.zeros((1, 32, 32), np.float32), tile=(16, 16)))
+put('fuzz_tiff', 'ome.tif', tif(data=np.zeros((2, 2, 3, 4), np.uint16), ome=True, metadata={'axes': 'CZYX', 'PhysicalSizeX': 0.5}))
+put('fuzz_tiff', 'rgb.tif', tif(data=np.zeros((3, 4, 3), np.uint8), photometric='rgb'))
+stack = tif()
+put('fuzz_tiff', 'mut-truncated.tif', stack[:len(stack) // 2])
+mutated = bytearray(stack)
+i = mutated.find(struct.pack('<HHI', 256, 3, 1))  # ImageWidth (SHORT)
+if i >= 0:
+    struct.pack_into('<HHIH', mutated, i, 256, 3, 1, 60000)
+put('fuzz_tiff', 'mut-width.tif', bytes(mutated))
+print('corpus written')

@@ -1,0 +1,17 @@
+// libFuzzer entry for the SLC header parser and run-length decoder, from memory.
+// Any fathom::Error is an expected rejection; anything else (a crash, another exception, a sanitizer
+// report, an allocation beyond the fuzzer's limit) is a finding.
+#include <cstddef>
+#include <cstdint>
+#include <span>
+
+#include "fathom/core/Error.h"
+#include "fathom/io/SlcReader.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  try {
+    fathom::decodeSlc(std::span<const uint8_t>(data, size), "fuzz.slc");
+  } catch (const fathom::Error&) {
+  }
+  return 0;
+}
