@@ -4,6 +4,9 @@
 #include <bit>
 #include <cmath>
 #include <limits>
+#include <thread>
+
+#include <tbb/task_arena.h>
 
 #include "fathom/core/Error.h"
 #include "fathom/core/Memory.h"
@@ -47,16 +50,26 @@ Box BrickMap::brickBox(int64_t bx, int64_t by, int64_t bz) const {
 
 void BrickMap::ensure(int64_t bx, int64_t by, int64_t bz) {
   int64_t brick = brickIndex(bx, by, bz);
-  uint8_t expected = kUnknown;
-  if (state_[size_t(brick)].load(std::memory_order_acquire) >= kEnsured) return;
-  bool claimed = state_[size_t(brick)].compare_exchange_strong(expected, kClaimed, std::memory_order_acq_rel);
-  // The field computes a brick wanted by two threads once; the thread that did not claim it
-  // still waits for it here, it only leaves the range to the claimer.
-  field_.ensure(brickBox(bx, by, bz));
-  if (claimed) {
-    state_[size_t(brick)].store(kEnsured, std::memory_order_release);
-    recordRange(bx, by, bz);
-  }
+  std::atomic<uint8_t>& state = state_[size_t(brick)];
+  if (state.load(std::memory_order_acquire) == kRanged) return;
+  // Isolated: while the field computes (perhaps in parallel), this thread must not pick up another
+  // tile whose rays want this same brick, which would wait for itself.
+  tbb::this_task_arena::isolate([&] {
+    uint8_t expected = kUnknown;
+    if (state.compare_exchange_strong(expected, kClaimed, std::memory_order_acq_rel)) {
+      try {
+        field_.ensure(brickBox(bx, by, bz));
+      } catch (...) {
+        state.store(kUnknown, std::memory_order_release);
+        throw;
+      }
+      recordRange(bx, by, bz);  // publishes kRanged once the tiled copy is written
+      return;
+    }
+    // Another thread copies this brick into the tiles; its values are readable once it is done.
+    while (state.load(std::memory_order_acquire) == kClaimed) std::this_thread::yield();
+    if (state.load(std::memory_order_acquire) != kRanged) ensure(bx, by, bz);  // the claimer failed: try again
+  });
 }
 
 void BrickMap::recordRange(int64_t bx, int64_t by, int64_t bz) {
@@ -93,12 +106,7 @@ bool BrickMap::learnComputed() {
         all.store(false, std::memory_order_relaxed);
         continue;
       }
-      uint8_t expected = kUnknown;
-      if (state_[size_t(brick)].compare_exchange_strong(expected, kClaimed, std::memory_order_acq_rel)) {
-        field_.ensure(brickBox(bx, by, bz));  // a no-op for a computed brick; keeps the contract
-        state_[size_t(brick)].store(kEnsured, std::memory_order_release);
-        recordRange(bx, by, bz);
-      }
+      ensure(bx, by, bz);  // the field has it: only the range and the tiled copy are made
     }
   });
   return all.load();

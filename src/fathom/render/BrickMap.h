@@ -32,8 +32,9 @@ class BrickMap {
   Box brickBox(int64_t bx, int64_t by, int64_t bz) const;
 
   // Whether the renderer may read the brick's values.
-  bool ready(int64_t brick) const { return state_[size_t(brick)].load(std::memory_order_acquire) >= kEnsured; }
-  // Calls Field::ensure for the brick, then records its value range.
+  bool ready(int64_t brick) const { return state_[size_t(brick)].load(std::memory_order_acquire) == kRanged; }
+  // Calls Field::ensure for the brick, then records its value range and copies it into the tiles;
+  // returns once the tiled values are readable (also when another thread did the work).
   void ensure(int64_t bx, int64_t by, int64_t bz);
   // The brick's value range, when known.
   bool range(int64_t brick, float& minimum, float& maximum) const {
@@ -57,7 +58,7 @@ class BrickMap {
   int64_t touchedVoxels() const;
 
  private:
-  static constexpr uint8_t kUnknown = 0, kClaimed = 1, kEnsured = 2, kRanged = 3;
+  static constexpr uint8_t kUnknown = 0, kClaimed = 1, kRanged = 2;
   void recordRange(int64_t bx, int64_t by, int64_t bz);  // and copies the brick into the tiles
 
   Field& field_;

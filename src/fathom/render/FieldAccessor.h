@@ -61,12 +61,39 @@ class FieldAccessor {
     return c0 + (c1 - c0) * fz;
   }
 
-  // Gradient in physical units per index axis spacing (central differences one voxel apart);
-  // require(p, 1) must have covered p.
+  // Gradient in physical units per index axis spacing (central differences one voxel apart,
+  // of the interpolated field); require(p, 1) must have covered p. Away from the volume's edges
+  // the six interpolations share their offsets and 32 distinct voxels.
   void gradient(float x, float y, float z, const float inverseTwoSpacing[3], float out[3]) const {
-    out[0] = (sample(x + 1, y, z) - sample(x - 1, y, z)) * inverseTwoSpacing[0];
-    out[1] = (sample(x, y + 1, z) - sample(x, y - 1, z)) * inverseTwoSpacing[1];
-    out[2] = (sample(x, y, z + 1) - sample(x, y, z - 1)) * inverseTwoSpacing[2];
+    int64_t ix = int64_t(x), iy = int64_t(y), iz = int64_t(z);
+    if (!(x >= 1.f && y >= 1.f && z >= 1.f && ix + 2 < dims_.x && iy + 2 < dims_.y && iz + 2 < dims_.z)) {
+      out[0] = (sample(x + 1, y, z) - sample(x - 1, y, z)) * inverseTwoSpacing[0];
+      out[1] = (sample(x, y + 1, z) - sample(x, y - 1, z)) * inverseTwoSpacing[1];
+      out[2] = (sample(x, y, z + 1) - sample(x, y, z - 1)) * inverseTwoSpacing[2];
+      return;
+    }
+    float fx = x - float(ix), fy = y - float(iy), fz = z - float(iz);
+    int64_t ox[4], oy[4], oz[4];  // offsets of index - 1 .. index + 2
+    for (int i = 0; i < 4; ++i) {
+      ox[i] = offsets_[0][ix - 1 + i];
+      oy[i] = offsets_[1][iy - 1 + i];
+      oz[i] = offsets_[2][iz - 1 + i];
+    }
+    const float* p = data_;
+    // Trilinear interpolation in the cell whose lower corner is (a, b, c) in the 4^3 neighborhood.
+    auto cell = [&](int a, int b, int c) {
+      float c00 = p[ox[a] + oy[b] + oz[c]] + (p[ox[a + 1] + oy[b] + oz[c]] - p[ox[a] + oy[b] + oz[c]]) * fx;
+      float c10 = p[ox[a] + oy[b + 1] + oz[c]] + (p[ox[a + 1] + oy[b + 1] + oz[c]] - p[ox[a] + oy[b + 1] + oz[c]]) * fx;
+      float c01 = p[ox[a] + oy[b] + oz[c + 1]] + (p[ox[a + 1] + oy[b] + oz[c + 1]] - p[ox[a] + oy[b] + oz[c + 1]]) * fx;
+      float c11 = p[ox[a] + oy[b + 1] + oz[c + 1]] +
+                  (p[ox[a + 1] + oy[b + 1] + oz[c + 1]] - p[ox[a] + oy[b + 1] + oz[c + 1]]) * fx;
+      float c0 = c00 + (c10 - c00) * fy;
+      float c1 = c01 + (c11 - c01) * fy;
+      return c0 + (c1 - c0) * fz;
+    };
+    out[0] = (cell(2, 1, 1) - cell(0, 1, 1)) * inverseTwoSpacing[0];
+    out[1] = (cell(1, 2, 1) - cell(1, 0, 1)) * inverseTwoSpacing[1];
+    out[2] = (cell(1, 1, 2) - cell(1, 1, 0)) * inverseTwoSpacing[2];
   }
 
  private:

@@ -1,0 +1,89 @@
+// fathom render and fathom slice from the command line.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "TestData.h"
+#include "fathom/io/VolumeIO.h"
+#include "fathom/render/Image.h"
+
+namespace fathom {
+namespace {
+
+std::filesystem::path writeBall(const std::filesystem::path& directory, Vec3 spacing = {1, 1, 1}) {
+  Volume volume = test::makeVolume({24, 20, 16}, [](int64_t x, int64_t y, int64_t z) {
+    double r2 = (x - 11.5) * (x - 11.5) + (y - 9.5) * (y - 9.5) + (z - 7.5) * (z - 7.5);
+    return 100 * std::exp(-r2 / 30);
+  }, spacing);
+  auto path = directory / "ball.nrrd";
+  writeVolume(volume, path);
+  return path;
+}
+
+TEST(RenderCommand, WritesAnImageAndStats) {
+  auto directory = test::temporaryDirectory("render-command");
+  auto input = writeBall(directory);
+  auto output = directory / "ball.png";
+  std::string out, err;
+  int status = test::runFathom("render '" + input.string() + "' -o '" + output.string() +
+                                   "' --size 64x48 --mode dvr --colormap magma --eval integrated --stats",
+                               &out, &err);
+  ASSERT_EQ(status, 0) << err;
+  Image image = readPng(output);
+  EXPECT_EQ(image.width, 64);
+  EXPECT_EQ(image.height, 48);
+  auto stats = nlohmann::json::parse(out);
+  EXPECT_GT(stats["samples"].get<int64_t>(), 0);
+  EXPECT_EQ(stats["evaluation"], "integrated");
+  EXPECT_TRUE(stats["seconds"].contains("trace"));
+  // Without --force an existing image is kept.
+  EXPECT_EQ(test::runFathom("render '" + input.string() + "' -o '" + output.string() + "'", nullptr, &err), 2);
+}
+
+TEST(RenderCommand, TurntableWritesNumberedFrames) {
+  auto directory = test::temporaryDirectory("render-turntable");
+  auto input = writeBall(directory);
+  std::string err;
+  ASSERT_EQ(test::runFathom("render '" + input.string() + "' -o '" + (directory / "spin.png").string() +
+                                "' --size 32x32 --turntable 3 --mode mip",
+                            nullptr, &err),
+            0)
+      << err;
+  for (const char* name : {"spin_000.png", "spin_001.png", "spin_002.png"})
+    EXPECT_TRUE(std::filesystem::exists(directory / name)) << name;
+}
+
+TEST(RenderCommand, BadOptionsAreUsageErrors) {
+  auto directory = test::temporaryDirectory("render-bad");
+  auto input = writeBall(directory);
+  std::string err;
+  EXPECT_EQ(test::runFathom("render '" + input.string() + "' -o '" + (directory / "a.png").string() +
+                                "' --colormap virdis",
+                            nullptr, &err),
+            2);
+  EXPECT_NE(err.find("unknown colormap"), std::string::npos) << err;
+  EXPECT_EQ(test::runFathom("render '" + input.string() + "' -o '" + (directory / "b.png").string() + "' --mode iso",
+                            nullptr, &err),
+            2);
+  EXPECT_NE(err.find("--iso"), std::string::npos) << err;
+}
+
+TEST(SliceCommand, KeepsThePhysicalAspectRatio) {
+  auto directory = test::temporaryDirectory("slice-command");
+  auto input = writeBall(directory, {1, 1, 3});
+  auto output = directory / "slice.png";
+  std::string err;
+  ASSERT_EQ(test::runFathom("slice '" + input.string() + "' --axis y --index 10 -o '" + output.string() + "'", nullptr,
+                            &err),
+            0)
+      << err;
+  Image image = readPng(output);
+  EXPECT_EQ(image.width, 24);       // x
+  EXPECT_EQ(image.height, 16 * 3);  // z, three times as far apart
+  // The ball's center row is the brightest (grey colormap over the data's range).
+  EXPECT_GT(image.pixel(12, 24)[0], 200);
+  EXPECT_LT(image.pixel(0, 0)[0], 60);
+}
+
+}  // namespace
+}  // namespace fathom

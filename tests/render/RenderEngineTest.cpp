@@ -1,0 +1,76 @@
+// The renderer through the evaluation engine: every evaluation mode gives the same picture, and
+// integrated evaluation computes only what the rays reach.
+#include <gtest/gtest.h>
+
+#include "RenderTestSupport.h"
+#include "fathom/pipeline/EvaluationMode.h"
+#include "fathom/render/ImageCompare.h"
+#include "fathom/render/RenderScene.h"
+
+namespace fathom {
+namespace {
+
+std::shared_ptr<const Volume> blobs(bool wall = false) {
+  return std::make_shared<const Volume>(test::makeVolume({80, 72, 64}, [wall](int64_t x, int64_t y, int64_t z) {
+    if (wall && y < 12) return 1000.0;  // an opaque wall facing the camera of the front view
+    double a = std::exp(-((x - 30.0) * (x - 30.0) + (y - 36.0) * (y - 36.0) + (z - 30.0) * (z - 30.0)) / 150.0);
+    double b = std::exp(-((x - 55.0) * (x - 55.0) + (y - 30.0) * (y - 30.0) + (z - 40.0) * (z - 40.0)) / 60.0);
+    return 1000 * (a + 0.7 * b) + double((x * 7 + y * 13 + z * 5) % 17);  // a little structured noise
+  }));
+}
+
+TransferFunction chain() {
+  TransferFunction tf;
+  tf.steps.push_back(parseStepArgument("median:size=3"));
+  tf.steps.push_back(parseStepArgument("gaussian:sigma=1"));
+  return tf;
+}
+
+Image renderWith(EvaluationMode mode, const std::string& renderMode, RenderStats* stats = nullptr,
+                 SessionStats* engineStats = nullptr, bool wall = false) {
+  SessionOptions options;
+  options.mode = mode;
+  RenderScene scene = makeRenderScene(blobs(wall), chain(), options);
+  if (wall) {
+    scene.settings.view.azimuth = scene.settings.view.elevation = 0;
+    scene.settings.view.perspective = false;
+  }
+  scene.settings.mode = renderMode;
+  scene.settings.isoValues = {400};
+  scene.settings.view.width = scene.settings.view.height = 96;
+  VolumeRenderer renderer(scene.channels);
+  Image image = renderer.render(scene.settings, stats);
+  if (engineStats) *engineStats = scene.session->stats(0);
+  return image;
+}
+
+TEST(RenderEngine, EvaluationModesGiveTheSameImage) {
+  for (const char* renderMode : {"dvr", "mip", "iso"}) {
+    Image reconstructed = renderWith(EvaluationMode::Reconstruct, renderMode);
+    for (EvaluationMode mode : {EvaluationMode::Integrated, EvaluationMode::Hybrid}) {
+      ImageDifference difference = compareImages(reconstructed, renderWith(mode, renderMode));
+      EXPECT_LE(difference.maxChannelDifference, 1) << renderMode << " " << toString(mode);
+    }
+  }
+}
+
+TEST(RenderEngine, IntegratedEvaluationComputesOnlyWhatRaysReach) {
+  RenderStats stats;
+  SessionStats engine;
+  // Every ray meets the opaque wall (the default ramp gives the top of the range full opacity)
+  // and stops there, so the volume behind it is never computed.
+  renderWith(EvaluationMode::Integrated, "dvr", &stats, &engine, true);
+  ASSERT_FALSE(engine.steps.empty());
+  uint64_t computed = engine.steps.back().voxelsComputed;
+  EXPECT_GT(computed, 0u);
+  EXPECT_LT(double(computed), 0.5 * double(80 * 72 * 64)) << "integrated evaluation computed the whole volume";
+  EXPECT_LT(stats.touchedFraction(), 0.5);
+  // Reconstruction computes everything, and the picture is the same.
+  SessionStats reconstructed;
+  Image full = renderWith(EvaluationMode::Reconstruct, "dvr", nullptr, &reconstructed, true);
+  EXPECT_EQ(reconstructed.steps.back().voxelsComputed, uint64_t(80 * 72 * 64));
+  EXPECT_LE(compareImages(full, renderWith(EvaluationMode::Integrated, "dvr", nullptr, nullptr, true)).maxChannelDifference, 1);
+}
+
+}  // namespace
+}  // namespace fathom
