@@ -87,6 +87,11 @@ TEST(TransferFunction, RejectsWithTheJsonPath) {
       {R"({"fathom": 1, "steps": [{"op": "median"}, {"op": "median"}], "groups": [[1], [0]]})", "/groups/1/0",
        "overlap"},
       {R"({"fathom": 1, "coloring": [1, 2]})", "/coloring: must be an object", ""},
+      // The render module's readers check these sections, with the path.
+      {R"({"fathom": 1, "coloring": {"colormapp": "grey"}})", "/coloring/colormapp", "unknown"},
+      {R"({"fathom": 1, "render": {"mode": "dvr", "sample_distance": "far"}})", "/render/sample_distance", ""},
+      {R"({"fathom": 1, "channels": [{"channel": 1, "coloring": {"shading": 3}}]})", "/channels/0/coloring/shading",
+       ""},
       {R"({"fathom": 1, "channels": [{"channel": 0}, {"channel": 0}]})", "/channels/1/channel", "twice"},
       {R"({"fathom": 1, "channels": [{"channel": 0, "steps": [{"op": "mean", "size": 2}]}]})",
        "/channels/0/steps/0/size", "odd"},

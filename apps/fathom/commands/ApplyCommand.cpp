@@ -76,16 +76,18 @@ int runApply(const ApplyArgs& args) {
   SessionOptions options;
   options.mode = mode;
   options.expectedFraction = 1.0;  // apply reads every voxel
-  if (!args.memory.empty()) {
-    options.memoryBudget = parseMemorySize(args.memory);
-  } else if (mode != EvaluationMode::Reconstruct) {
-    // Streaming needs, per step, the slab being computed and the one before it (its halo), and a
-    // slab of slack; more only lets bricks of finished slabs linger.
-    uint64_t slabBytes = uint64_t(grid.dims.x) * uint64_t(grid.dims.y) * uint64_t(options.brickSize) * sizeof(float);
-    uint64_t streaming = std::max<uint64_t>(64ull << 20, (tf.steps.size() + 1) * 3 * slabBytes);
-    options.memoryBudget = std::min(streaming, defaultMemoryBudget());
-  }
+  if (!args.memory.empty()) options.memoryBudget = parseMemorySize(args.memory);
   Session session(volume, tf, options);
+  if (args.memory.empty() && mode != EvaluationMode::Reconstruct) {
+    // Streaming slab by slab needs, per brick-cached step, the layer of bricks being computed and
+    // the layers just below and above it (halos); anything more only lets finished slabs linger.
+    size_t cachedSteps = 0;
+    for (int channel : channels)
+      for (const auto& step : session.evaluation(channel)->steps()) cachedSteps += step.evaluation == "cached";
+    const uint64_t layerBytes =
+        uint64_t(grid.dims.x) * uint64_t(grid.dims.y) * uint64_t(session.engine()->brickSize()) * sizeof(float);
+    session.setMemoryBudget(std::min(defaultMemoryBudget(), std::max<uint64_t>(16ull << 20, cachedSteps * 3 * layerBytes)));
+  }
 
   Volume output(grid, int(channels.size()), VoxelType::F32);
   output.metadata = volume->metadata;

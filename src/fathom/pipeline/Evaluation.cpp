@@ -66,6 +66,29 @@ Box boundingBox(const Box& a, const Box& b) {
           {std::max(a.upper.x, b.upper.x), std::max(a.upper.y, b.upper.y), std::max(a.upper.z, b.upper.z)}};
 }
 
+// What must be computed to go from `valid` to `target` (valid inside target): the difference when
+// it is a box (both agree on two axes and share one end on the third), else all of `target`.
+Box missingPart(const Box& valid, const Box& target) {
+  if (valid.empty()) return target;
+  for (int axis = 0; axis < 3; ++axis) {
+    bool othersEqual = true;
+    for (int other = 0; other < 3; ++other)
+      if (other != axis)
+        othersEqual = othersEqual && valid.lower[other] == target.lower[other] && valid.upper[other] == target.upper[other];
+    if (!othersEqual) continue;
+    Box part = target;
+    if (valid.lower[axis] == target.lower[axis]) {
+      part.lower[axis] = valid.upper[axis];
+      return part;
+    }
+    if (valid.upper[axis] == target.upper[axis]) {
+      part.upper[axis] = valid.lower[axis];
+      return part;
+    }
+  }
+  return target;
+}
+
 // The bricks of a grid (edge `brickSize`) that `region` touches, each clipped to `region`.
 std::vector<std::pair<Index3, Box>> bricksOf(const Box& region, const Box& bounds, int brickSize) {
   std::vector<std::pair<Index3, Box>> bricks;
@@ -353,15 +376,18 @@ void Evaluation::fetch(size_t stageIndex, const Box& region, float* out, const s
       // Compute what this request needs, what the entry already had (so `valid` stays one box),
       // and what the rest of the request (the hint) will need of this brick.
       Box target = boundingBox(boundingBox(need, entry->valid), hints[stageIndex].intersected(brickBox));
+      // When the entry grows along one axis only (slabs streaming through), compute just the new
+      // part; otherwise recompute the whole target (the values are the same, only time is lost).
+      Box missing = missingPart(entry->valid, target);
       // Isolated (TaskIsolation.h): this thread holds the entry's lock while it waits inside the
       // computation, and the entry must never be marked valid after a cut-short computation.
       detail::runIsolated([&] {
-        if (target == entry->box) {
-          computeStage(stageIndex, target, entry->values.data(), hints);
+        if (missing == entry->box) {
+          computeStage(stageIndex, missing, entry->values.data(), hints);
         } else {
-          std::vector<float> computed(size_t(target.voxelCount()));
-          computeStage(stageIndex, target, computed.data(), hints);
-          copyBox(computed.data(), target, entry->values.data(), entry->box, target);
+          auto computed = std::make_unique_for_overwrite<float[]>(size_t(missing.voxelCount()));
+          computeStage(stageIndex, missing, computed.get(), hints);
+          copyBox(computed.get(), missing, entry->values.data(), entry->box, missing);
         }
       });
       entry->valid = target;
@@ -383,11 +409,12 @@ void Evaluation::fetch(size_t stageIndex, const Box& region, float* out, const s
 void Evaluation::computeStage(size_t stageIndex, const Box& target, float* out, const std::vector<Box>& hints) const {
   const Stage& stage = stages_[stageIndex];
   const Box input = target.grown(stage.radius).intersected(grid().bounds());
-  std::vector<float> buffer(size_t(input.voxelCount()));
-  fetch(stageIndex - 1, input, buffer.data(), hints);
-  applyMaps(stage.inputMaps, buffer);
+  // Uninitialized: fetch writes every value.
+  auto buffer = std::make_unique_for_overwrite<float[]>(size_t(input.voxelCount()));
+  fetch(stageIndex - 1, input, buffer.get(), hints);
+  applyMaps(stage.inputMaps, std::span<float>(buffer.get(), size_t(input.voxelCount())));
   auto start = std::chrono::steady_clock::now();
-  stage.op->compute(ConstBlock{input, buffer.data()}, Block{target, out});
+  stage.op->compute(ConstBlock{input, buffer.get()}, Block{target, out});
   stage.counters->addTime(uint64_t(nanosecondsSince(start)));
   stage.counters->bricksComputed.fetch_add(1, std::memory_order_relaxed);
   stage.counters->voxelsComputed.fetch_add(uint64_t(target.voxelCount()), std::memory_order_relaxed);

@@ -3,9 +3,11 @@
 // evaluation, the coloring step and the render settings (docs/transfer-function-format.md,
 // schema/transfer-function.schema.json). This is plain data; the engine (Session) evaluates it.
 //
-// The coloring and render sections belong to the render module: they are kept here as JSON
-// objects (null when absent) and read/written with readColoringSettings / toJson from
-// render/RenderSettingsJson.h, so this module never decides their fields.
+// The coloring and render sections belong to the render module: the parser checks them with
+// readColoringSettings / readRenderSettings (render/RenderSettingsJson.h) and keeps them as the
+// JSON objects given (null when absent); consumers read them with the same functions and write
+// them with toJson(ColoringSettings) / toJson(RenderSettings). So this module never decides
+// their fields.
 #include <nlohmann/json.hpp>
 
 #include <filesystem>

@@ -9,6 +9,7 @@
 #include "fathom/io/OutputFile.h"
 #include "fathom/ops/OperationRegistry.h"
 #include "fathom/pipeline/TransferFunction.h"
+#include "fathom/render/RenderSettingsJson.h"
 
 namespace fathom {
 
@@ -152,8 +153,17 @@ std::vector<std::vector<int>> readGroups(const json& array, size_t stepCount, co
   return groups;
 }
 
-json readSection(const json& value, const std::string& path) {
+// The coloring and render sections are the render module's: its readers check them (unknown keys,
+// bad values, with the JSON path); the document keeps them as given.
+json readColoring(const json& value, const std::string& path) {
   if (!value.is_object()) fail(path, "must be an object, not " + typeName(value));
+  readColoringSettings(value, path);
+  return value;
+}
+
+json readRender(const json& value, const std::string& path) {
+  if (!value.is_object()) fail(path, "must be an object, not " + typeName(value));
+  readRenderSettings(value, path);
   return value;
 }
 
@@ -172,7 +182,7 @@ ChannelSettings readChannel(const json& object, const std::string& path) {
   }
   if (auto steps = object.find("steps"); steps != object.end()) settings.steps = readSteps(*steps, path + "/steps");
   if (auto coloring = object.find("coloring"); coloring != object.end())
-    settings.coloring = readSection(*coloring, path + "/coloring");
+    settings.coloring = readColoring(*coloring, path + "/coloring");
   return settings;
 }
 
@@ -201,8 +211,8 @@ TransferFunction parseTransferFunction(const json& original, const std::string& 
     if (auto groups = document.find("groups"); groups != document.end())
       tf.groups = readGroups(*groups, tf.steps.size(), "/groups");
     if (auto coloring = document.find("coloring"); coloring != document.end())
-      tf.coloring = readSection(*coloring, "/coloring");
-    if (auto render = document.find("render"); render != document.end()) tf.render = readSection(*render, "/render");
+      tf.coloring = readColoring(*coloring, "/coloring");
+    if (auto render = document.find("render"); render != document.end()) tf.render = readRender(*render, "/render");
     if (auto channels = document.find("channels"); channels != document.end()) {
       if (!channels->is_array()) fail("/channels", "must be a list of per-channel settings");
       std::set<int> seen;
