@@ -1,7 +1,7 @@
 #include "fathom/ops/Diffusion.h"
 
 #include <algorithm>
-#include <bit>
+#include <cstring>
 #include <cstdint>
 #include <cmath>
 #include <vector>
@@ -38,63 +38,94 @@ Diffusion::Diffusion(ParamSet params, const SourceInfo&)
 }
 
 namespace {
-// exp(x) for x <= 0 in float, written so the compiler vectorizes it (std::exp does not
-// vectorize without -ffast-math): 2^n · p(r) with r = x - n·ln2 in [-ln2/2, ln2/2] and a degree-6
-// polynomial; relative error below 2e-7. Results below 2^-126 flush to 0 (g is negligible there).
-inline float expNonPositive(float x) {
-  x = std::max(x, -87.0f);
-  const float n = std::floor(x * 1.44269504f + 0.5f);
-  float r = x - n * 0.693145752f;  // ln2 in two parts (Cody–Waite) keeps r exact
+// 16 voxels along x in one register (GCC vector extension). Every voxel, whatever its position
+// in a row, goes through this one code path, so the compiler cannot round a brick's edge voxels
+// differently from the whole volume's (an auto-vectorized loop's scalar remainder may contract
+// multiply-adds differently from its vector body).
+constexpr int lanes = 16;
+using Lanes = float __attribute__((vector_size(lanes * sizeof(float))));
+using IntLanes = int32_t __attribute__((vector_size(lanes * sizeof(int32_t))));
+
+inline Lanes load(const float* source) {
+  Lanes value;
+  std::memcpy(&value, source, sizeof value);
+  return value;
+}
+
+// exp(x) for x <= 0: 2^n · p(r) with n = round(x / ln2) (by the 1.5·2^23 trick, which also
+// leaves n in the low mantissa bits), r = x - n·ln2 in [-ln2/2, ln2/2] (ln2 in two parts) and a
+// degree-6 polynomial; relative error below 2e-7. Below 2^-126 the result flushes to 0.
+inline Lanes expNonPositive(Lanes x) {
+  const Lanes floor = Lanes{} - 87.0f;
+  x = x < floor ? floor : x;
+  const Lanes shifter = Lanes{} + 12582912.0f;
+  const Lanes shifted = x * 1.44269504f + shifter;
+  const Lanes n = shifted - shifter;
+  Lanes r = x - n * 0.693145752f;
   r -= n * 1.42860677e-6f;
-  float p = 1.0f / 720;
+  Lanes p = Lanes{} + 1.0f / 720;
   p = p * r + 1.0f / 120;
   p = p * r + 1.0f / 24;
   p = p * r + 1.0f / 6;
   p = p * r + 0.5f;
   p = p * r + 1.0f;
   p = p * r + 1.0f;
-  const int32_t bits = (int32_t(n) + 127) << 23;
-  return p * std::bit_cast<float>(bits);
+  const IntLanes exponent = (IntLanes(shifted) - 0x4B400000 + 127) << 23;  // vector casts keep the bits
+  return p * Lanes(exponent);
 }
 
 template <bool Exponential>
-inline float flux(float difference, float inverseKSquared) {
-  const float ratio = difference * difference * inverseKSquared;
-  const float conductance = Exponential ? expNonPositive(-ratio) : 1.0f / (1.0f + ratio);
-  return conductance * difference;
+inline Lanes flux(Lanes difference, float inverseKSquared) {
+  const Lanes ratio = difference * difference * inverseKSquared;
+  if constexpr (Exponential) return expNonPositive(-ratio) * difference;
+  else return difference / (1.0f + ratio);
 }
 
 // One explicit step for one slice: target (box targetXY at slice z) from the previous level's
 // slices below/here/above (box sourceXY), clamping to sourceXY, which equals clamping to the
-// volume (see compute()).
+// volume (see run()). `padded` holds one row plus clamped neighbors and room for a whole last
+// group; `tail` holds 6 groups for the last, partial group of a row.
 template <bool Exponential>
 void diffuseSlice(const float* below, const float* here, const float* above, const Box& sourceXY, float* target,
-                  const Box& targetXY, float dt, float inverseKSquared, float* padded) {
+                  const Box& targetXY, float dt, float inverseKSquared, float* padded, float* tail) {
   const int64_t sourceWidth = sourceXY.size().x;
   const int64_t width = targetXY.size().x;
+  const int64_t shift = targetXY.lower.x - sourceXY.lower.x;
+  const int64_t groups = (width + lanes - 1) / lanes;
   for (int64_t y = targetXY.lower.y; y < targetXY.upper.y; ++y) {
     const int64_t row = y - sourceXY.lower.y;
     const int64_t rowSouth = std::max(y - 1, sourceXY.lower.y) - sourceXY.lower.y;
     const int64_t rowNorth = std::min(y + 1, sourceXY.upper.y - 1) - sourceXY.lower.y;
-    const int64_t shift = targetXY.lower.x - sourceXY.lower.x;
     const float* hereRow = here + row * sourceWidth;
-    for (int64_t i = 0; i < width + 2; ++i)
+    for (int64_t i = 0; i < groups * lanes + 2; ++i)
       padded[i] = hereRow[std::clamp<int64_t>(shift - 1 + i, 0, sourceWidth - 1)];
-    const float* center = padded + 1;
-    const float* south = here + rowSouth * sourceWidth + shift;
-    const float* north = here + rowNorth * sourceWidth + shift;
-    const float* down = below + row * sourceWidth + shift;
-    const float* up = above + row * sourceWidth + shift;
+    const float* neighbors[4] = {here + rowSouth * sourceWidth + shift, here + rowNorth * sourceWidth + shift,
+                                 below + row * sourceWidth + shift, above + row * sourceWidth + shift};
     float* result = target + (y - targetXY.lower.y) * width;
-    for (int64_t i = 0; i < width; ++i) {
-      const float value = center[i];
-      float sum = flux<Exponential>(center[i - 1] - value, inverseKSquared);
-      sum += flux<Exponential>(center[i + 1] - value, inverseKSquared);
-      sum += flux<Exponential>(south[i] - value, inverseKSquared);
-      sum += flux<Exponential>(north[i] - value, inverseKSquared);
-      sum += flux<Exponential>(down[i] - value, inverseKSquared);
-      sum += flux<Exponential>(up[i] - value, inverseKSquared);
-      result[i] = value + dt * sum;
+    for (int64_t group = 0; group < groups; ++group) {
+      const int64_t x0 = group * lanes;
+      const int64_t valid = std::min<int64_t>(lanes, width - x0);
+      const float* sources[4];
+      for (int k = 0; k < 4; ++k) {
+        sources[k] = neighbors[k] + x0;
+        if (valid < lanes) {  // the rows end here: copy what exists, the rest is ignored
+          std::copy(sources[k], sources[k] + valid, tail + k * lanes);
+          std::fill(tail + k * lanes + valid, tail + (k + 1) * lanes, sources[k][valid - 1]);
+          sources[k] = tail + k * lanes;
+        }
+      }
+      const Lanes value = load(padded + 1 + x0);
+      Lanes sum = flux<Exponential>(load(padded + x0) - value, inverseKSquared);
+      sum += flux<Exponential>(load(padded + 2 + x0) - value, inverseKSquared);
+      for (int k = 0; k < 4; ++k) sum += flux<Exponential>(load(sources[k]) - value, inverseKSquared);
+      const Lanes next = value + dt * sum;
+      if (valid == lanes) {
+        std::memcpy(result + x0, &next, sizeof next);
+      } else {
+        alignas(64) float values[lanes];
+        std::memcpy(values, &next, sizeof next);
+        std::copy(values, values + valid, result + x0);
+      }
     }
   }
 }
@@ -127,12 +158,13 @@ void Diffusion::run(const ConstBlock& input, const Block& output) const {
     offsets[size_t(level)] = ringFloats;
     if (level > 0 && level < levels) ringFloats += 3 * planes[size_t(level)].voxelCount();
   }
-  const int64_t rowFloats = planes[0].size().x + 2;
+  const int64_t rowFloats = (planes[0].size().x / lanes + 1) * lanes + 2;
   const int64_t slices = out.size().z;
   const int64_t runs = std::clamp<int64_t>(slices / std::max<int64_t>(16, 2 * levels), 1, 2 * int64_t(threadCount()));
   parallelFor(0, runs, 1, [&](int64_t runBegin, int64_t runEnd) {
     float* rings = detail::scratch(detail::ScratchSlot::Ring, size_t(std::max<int64_t>(ringFloats, 1)));
     float* padded = detail::scratch(detail::ScratchSlot::Row, size_t(rowFloats));
+    float* tail = detail::scratch(detail::ScratchSlot::RowB, size_t(4 * lanes));
     std::vector<int64_t> next(size_t(levels + 1));
     for (int64_t run = runBegin; run < runEnd; ++run) {
       const int64_t z0 = out.lower.z + slices * run / runs, z1 = out.lower.z + slices * (run + 1) / runs;
@@ -149,7 +181,7 @@ void Diffusion::run(const ConstBlock& input, const Block& output) const {
         const float* above = sliceOf(level - 1, std::min(z + 1, in.upper.z - 1));
         float* target = level == levels ? &output.at(out.lower.x, out.lower.y, z) : const_cast<float*>(sliceOf(level, z));
         diffuseSlice<Exponential>(below, here, above, planes[size_t(level - 1)], target, planes[size_t(level)], dt_,
-                                  inverseConductanceSquared_, padded);
+                                  inverseConductanceSquared_, padded, tail);
       };
       // Makes level `level` hold slices up to `z`, computing lower levels first as needed.
       auto ensure = [&](auto& self, int level, int64_t z) -> void {

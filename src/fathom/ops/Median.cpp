@@ -1,6 +1,10 @@
 #include "fathom/ops/Median.h"
 
 #include <algorithm>
+#ifdef __AVX512F__
+#include <immintrin.h>
+#endif
+#include <cstring>
 #include <set>
 #include <vector>
 
@@ -21,6 +25,39 @@ const OperationInfo& Median::describe() {
 
 namespace {
 constexpr int lanes = 16;
+// 16 voxels along x in one register (GCC vector extension: the compiler cannot prove that two
+// slots of a plain array never alias, and would not vectorize the lane loop).
+using Lanes = float __attribute__((vector_size(lanes * sizeof(float))));
+
+inline Lanes minimum(Lanes a, Lanes b) {
+#ifdef __AVX512F__
+  return _mm512_min_ps(a, b);
+#else
+  return a < b ? a : b;
+#endif
+}
+inline Lanes maximum(Lanes a, Lanes b) {
+#ifdef __AVX512F__
+  return _mm512_max_ps(a, b);
+#else
+  return a < b ? b : a;
+#endif
+}
+
+// Runs the network on `Groups` groups of 16 lanes side by side (independent chains keep the
+// pipelines busy); values[slot][group].
+template <int Groups>
+inline void runNetwork(const std::vector<uint32_t>& pairs, Lanes (*values)[Groups]) {
+  for (size_t index = 0; index < pairs.size(); index += 2) {
+    Lanes* low = values[pairs[index]];
+    Lanes* high = values[pairs[index + 1]];
+    for (int group = 0; group < Groups; ++group) {
+      const Lanes a = low[group], b = high[group];
+      low[group] = minimum(a, b);
+      high[group] = maximum(a, b);
+    }
+  }
+}
 
 // Wire contents while folding the padding away: a slot holding a real value, or a constant.
 constexpr int minusInfinity = -1, plusInfinity = -2;
@@ -63,24 +100,35 @@ Median::Median(ParamSet params, const SourceInfo&) : size_(params.integer("size"
     network_.push_back(*exchange);
   }
   std::reverse(network_.begin(), network_.end());
+  for (const CompareExchange& exchange : network_) {
+    pairs_.push_back(exchange.low);
+    pairs_.push_back(exchange.high);
+  }
 }
 
 void Median::compute(const ConstBlock& input, const Block& output) const {
+  // Two groups (32 voxels) per network pass where the working set stays in L1; one for 7³.
+  if (size_ == 7) computeGroups<1>(input, output);
+  else computeGroups<2>(input, output);
+}
+
+template <int Groups>
+void Median::computeGroups(const ConstBlock& input, const Block& output) const {
   const Box& in = input.box;
   const Box& out = output.box;
   if (out.empty()) return;
   const int64_t half = size_ / 2, size = size_;
   const int64_t width = out.size().x, inHeight = in.size().y;
-  // Input rows padded along x by clamping, long enough for the last group of 16 lanes.
-  const int64_t groups = (width + lanes - 1) / lanes;
-  const int64_t paddedWidth = groups * lanes + 2 * half;
+  constexpr int64_t step = lanes * Groups;
+  // Input rows padded along x by clamping, long enough for the last groups of lanes.
+  const int64_t steps = (width + step - 1) / step;
+  const int64_t paddedWidth = steps * step + 2 * half;
   const int64_t paddedSlice = paddedWidth * inHeight;
   const int64_t slices = out.size().z;
   const int64_t runs = std::clamp<int64_t>(slices / 8, 1, 4 * int64_t(threadCount()));
-  const int count = size_ * size_ * size_;
   parallelFor(0, runs, 1, [&](int64_t runBegin, int64_t runEnd) {
     float* ring = detail::scratch(detail::ScratchSlot::Ring, size_t(size * paddedSlice));
-    alignas(64) float values[343][lanes];
+    Lanes values[343][Groups];
     std::vector<const float*> rows(size_t(size * size));
     for (int64_t run = runBegin; run < runEnd; ++run) {
       const int64_t z0 = out.lower.z + slices * run / runs, z1 = out.lower.z + slices * (run + 1) / runs;
@@ -103,30 +151,22 @@ void Median::compute(const ConstBlock& input, const Block& output) const {
               rows[size_t(dz * size + dy)] = slot(std::clamp(z + dz - half, in.lower.z, in.upper.z - 1)) + sourceY * paddedWidth;
             }
           float* result = &output.at(out.lower.x, y, z);
-          for (int64_t group = 0; group < groups; ++group) {
-            const int64_t x0 = group * lanes;
+          for (int64_t x0 = 0; x0 < width; x0 += step) {
             int element = 0;
             for (int64_t row = 0; row < size * size; ++row)
-              for (int64_t dx = 0; dx < size; ++dx, ++element) {
-                const float* source = rows[size_t(row)] + x0 + dx;
-                for (int lane = 0; lane < lanes; ++lane) values[element][lane] = source[lane];
-              }
-            for (const CompareExchange& exchange : network_) {
-              float* low = values[exchange.low];
-              float* high = values[exchange.high];
-              for (int lane = 0; lane < lanes; ++lane) {
-                float a = low[lane], b = high[lane];
-                low[lane] = std::min(a, b);
-                high[lane] = std::max(a, b);
-              }
-            }
-            const int64_t valid = std::min<int64_t>(lanes, width - x0);
-            for (int64_t lane = 0; lane < valid; ++lane) result[x0 + lane] = values[medianSlot_][lane];
+              for (int64_t dx = 0; dx < size; ++dx, ++element)
+                for (int group = 0; group < Groups; ++group)
+                  std::memcpy(&values[element][group], rows[size_t(row)] + x0 + dx + group * lanes, sizeof(Lanes));
+            runNetwork<Groups>(pairs_, values);
+            alignas(64) float median[step];
+            for (int group = 0; group < Groups; ++group)
+              std::memcpy(median + group * lanes, &values[medianSlot_][group], sizeof(Lanes));
+            const int64_t valid = std::min<int64_t>(step, width - x0);
+            std::copy(median, median + valid, result + x0);
           }
         }
       }
     }
-    (void)count;
   });
 }
 

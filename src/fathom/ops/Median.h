@@ -26,8 +26,11 @@ class Median final : public Operation {
   struct CompareExchange {
     uint16_t low, high;  // after it: low = min, high = max of the two slots
   };
+  template <int Groups>
+  void computeGroups(const ConstBlock& input, const Block& output) const;
   int size_;
   std::vector<CompareExchange> network_;
+  std::vector<uint32_t> pairs_;  // network_ flattened: low, high, low, high, ...
   int medianSlot_ = 0;
 };
 
