@@ -1,7 +1,19 @@
 #!/usr/bin/env bash
-# The main job on the bundled sample: describe it, then (as the pieces land) process and render it.
+# The main job on the bundled sample: describe it, find its boundary iso-values, build a transfer
+# function from them, and render it (plus a plain and a processed rendering to compare).
 set -euo pipefail
 fathom=$1 sample=$2 out=$3
 mkdir -p "$out"
-echo "== fathom info $sample"
-"$fathom" info "$sample"
+run() { echo; echo "\$ fathom $*"; "$fathom" "$@"; }
+
+run info "$sample"
+run isovalues "$sample" --sigma 1,2 --plot "$out/boundary-histogram.png" --force
+run autotf "$sample" -o "$out/auto-tf.json" --force
+run render "$sample" --tf "$out/auto-tf.json" -o "$out/auto-tf.png" --force --stats
+run render "$sample" -o "$out/plain-dvr.png" --force
+run render "$sample" --step median:size=3 --step gaussian:sigma=1 -o "$out/smoothed-dvr.png" --force
+run render "$sample" --mode mip --colormap inferno -o "$out/mip.png" --force
+run slice "$sample" --axis z --index 29 --step median:size=3 -o "$out/slice-z29.png" --force
+echo
+echo "Pictures and the transfer function are in $out/:"
+ls -1 "$out"
