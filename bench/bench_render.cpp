@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <ctime>
 #include <fstream>
 #include <memory>
 #include <optional>
@@ -78,7 +79,12 @@ void renderMode(benchmark::State& state, const char* mode) {
   settings.sampleDistance = 0.5;
   RenderStats stats;
   fixture().renderer->render(settings, &stats);  // first frame: learns the bricks, as VTK's first render does
+  // Process CPU time over all threads too: on a shared machine wall time depends on the neighbors,
+  // CPU seconds per frame much less (bench/peers/vtk_render.py reports the same).
+  std::clock_t cpuStart = std::clock();
   for (auto _ : state) benchmark::DoNotOptimize(fixture().renderer->render(settings, &stats));
+  double cpuSeconds = double(std::clock() - cpuStart) / CLOCKS_PER_SEC;
+  state.counters["cpu_ms_per_frame"] = 1e3 * cpuSeconds / double(state.iterations());
   state.counters["fps"] = benchmark::Counter(double(state.iterations()), benchmark::Counter::kIsRate);
   state.counters["Msamples"] = double(stats.samples) / 1e6;
   state.counters["threads"] = threadCount();

@@ -29,10 +29,13 @@ xvfb-run -a "$PYTHON" "$root/bench/peers/vtk_render.py" "$work/volume.raw" "$thr
 import json, sys
 fathom = {b["name"].split("/")[1]: b for b in json.load(open(sys.argv[1]))["benchmarks"]}
 vtk = {row["mode"]: row for row in map(json.loads, open(sys.argv[2]))}
-print(f"{'mode':<16}{'fathom ms':>10}{'fathom fps':>12}{'VTK ms':>10}{'VTK fps':>10}{'ratio':>8}")
+print(f"{'mode':<16}{'fathom ms':>10}{'fps':>7}{'cpu ms':>8}{'VTK ms':>9}{'fps':>7}{'cpu ms':>8}{'wall ratio':>11}{'cpu ratio':>10}")
 for mode, bench in fathom.items():
-    ms = bench["real_time"]
+    ms, cpu = bench["real_time"], bench["cpu_ms_per_frame"]
+    line = f"{mode:<16}{ms:10.1f}{1000 / ms:7.2f}{cpu:8.1f}"
     row = vtk.get(mode)
-    vtk_ms = f"{row['ms']:10.1f}{row['fps']:10.2f}{row['ms'] / ms:7.2f}x" if row else f"{'-':>10}{'-':>10}{'-':>8}"
-    print(f"{mode:<16}{ms:10.1f}{1000 / ms:12.2f}{vtk_ms}")
+    if row:
+        line += f"{row['ms']:9.1f}{row['fps']:7.2f}{row['cpu_ms']:8.1f}{row['ms'] / ms:10.2f}x{row['cpu_ms'] / cpu:9.2f}x"
+    print(line)
+print("ratio = VTK time / fathom time (above 1: fathom is faster); cpu = process CPU time per frame, all threads")
 PY

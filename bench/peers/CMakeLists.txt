@@ -1,7 +1,7 @@
 # The ITK peer of bench_ops, built by scripts/bench-ops.sh only (libinsighttoolkit5-dev is large and
 # is not a dependency of fathom itself).
 cmake_minimum_required(VERSION 3.25)
-project(fathom_itk_peer CXX)
+project(fathom_itk_peer C CXX)
 set(CMAKE_CXX_STANDARD 17)
 find_package(ITK REQUIRED COMPONENTS ITKCommon ITKSmoothing ITKImageFilterBase ITKImageFeature
              ITKAnisotropicSmoothing ITKMathematicalMorphology ITKImageIntensity ITKImageGradient)

@@ -71,11 +71,12 @@ for mode in ["dvr", "mip", "minip"]:
     else:
         mapper.SetBlendModeToMinimumIntensity()
     window.Render()  # first frame: gradients, tables
-    start = time.perf_counter()
+    start, cpu_start = time.perf_counter(), time.process_time()
     for _ in range(frames):
         window.Render()
     seconds = (time.perf_counter() - start) / frames
-    print(json.dumps({"peer": "vtkFixedPointVolumeRayCastMapper", "mode": mode, "ms": seconds * 1e3,
+    cpu = (time.process_time() - cpu_start) / frames  # all threads of the process
+    print(json.dumps({"peer": "vtkFixedPointVolumeRayCastMapper", "mode": mode, "ms": seconds * 1e3, "cpu_ms": cpu * 1e3,
                       "fps": 1 / seconds, "threads": threads}))
     sys.stdout.flush()
     if png_prefix:

@@ -413,9 +413,10 @@ VolumeRenderer::VolumeRenderer(std::vector<RenderChannel> channels) {
   if (channels.empty()) throw ParameterError("nothing to render: no channels");
   if (channels.size() > size_t(kMaxChannels))
     throw ParameterError("at most " + std::to_string(kMaxChannels) + " channels render together");
-  for (RenderChannel& input : channels) {
+  for (const RenderChannel& input : channels)
     if (!input.field) throw ParameterError("render channel without a field");
-    const Grid& first = channels.front().field->grid();
+  const Grid first = channels.front().field->grid();
+  for (RenderChannel& input : channels) {
     if (!(input.field->grid().dims == first.dims) || !(input.field->grid().spacing == first.spacing))
       throw ParameterError("render channels must share one grid");
     auto channel = std::make_unique<Channel>();
