@@ -122,6 +122,20 @@ TEST(BadInput, UnknownTypesAndEncodings) {
   expectInputFailure(folder / "g.tif");
 }
 
+TEST(BadInput, FoundByFuzzing) {
+  auto folder = test::temporaryDirectory("bad-fuzz");
+  // A second "dimension" after the per-axis fields once left them shorter than the axes.
+  writeText(folder / "a.nrrd", "NRRD0004\ntype: float\ndimension: 4\nsizes: 2 4 3 1\n"
+                               "space directions: none (1,0,0) (0,2,0) (0,0,3)\ndimension: 6\nencoding: raw\n\n");
+  expectInputFailure(folder / "a.nrrd");
+  writeText(folder / "b.nrrd", "NRRD0004\ntype: float\ndimension: 3\nsizes: 2 4 3\nspacings: 1 1\nencoding: raw\n\n");
+  expectInputFailure(folder / "b.nrrd");
+  // DIMENSIONS whose product overflowed 64-bit arithmetic in the POINT_DATA check.
+  writeText(folder / "c.vtk", "# vtk DataFile Version 3.0\nx\nASCII\nDATASET STRUCTURED_POINTS\n"
+                              "DIMENSIONS 1000000000 1000000000000000 1000\nPOINT_DATA 24\nSCALARS s float\n1\n");
+  expectInputFailure(folder / "c.vtk");
+}
+
 TEST(BadInput, MissingDataFiles) {
   auto folder = test::temporaryDirectory("bad-missing");
   writeText(folder / "a.nhdr", "NRRD0004\ntype: float\ndimension: 3\nsizes: 5 4 3\nencoding: raw\ndata file: nowhere.raw\n");

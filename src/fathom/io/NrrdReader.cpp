@@ -281,6 +281,7 @@ NrrdHeader parseNrrdHeader(std::string_view text, const std::string& file) {
     std::string context = file + ": NRRD field '" + key + "'";
     header.fields[key] = std::string(value);
     if (key == "dimension") {
+      if (header.dimension != 0) throw InputError(context + " appears twice");
       int64_t dimension = parseInteger(value, context);
       if (dimension < 1 || dimension > kMaxDimension)
         throw InputError(context + " is " + std::to_string(dimension) + ", expected 1 to " + std::to_string(kMaxDimension));
@@ -354,6 +355,12 @@ NrrdHeader parseNrrdHeader(std::string_view text, const std::string& file) {
   if (!sawType) throw InputError(file + ": NRRD header has no 'type'");
   if (!sawSizes) throw InputError(file + ": NRRD header has no 'sizes'");
   if (!sawEncoding) throw InputError(file + ": NRRD header has no 'encoding'");
+  // Per-axis fields given before a repeated or late field must still have one value per axis.
+  requireAxisCount(header.sizes.size(), header, "sizes", file);
+  if (!header.spacings.empty()) requireAxisCount(header.spacings.size(), header, "spacings", file);
+  if (!header.directions.empty()) requireAxisCount(header.directions.size(), header, "space directions", file);
+  if (!header.kinds.empty()) requireAxisCount(header.kinds.size(), header, "kinds", file);
+  if (!header.units.empty()) requireAxisCount(header.units.size(), header, "units", file);
   if (header.dataFileDimension < 0 || header.dataFileDimension > header.dimension)
     throw InputError(file + ": NRRD data file dimension " + std::to_string(header.dataFileDimension) + " is out of range");
   return header;

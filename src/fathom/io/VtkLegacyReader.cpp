@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "fathom/core/Error.h"
+#include "fathom/core/Memory.h"
 #include "fathom/io/FileBytes.h"
 #include "fathom/io/HeaderText.h"
 #include "fathom/io/TextValues.h"
@@ -114,7 +115,8 @@ VtkLegacyHeader parseVtkLegacyHeader(std::span<const uint8_t> bytes, const std::
     // Anything else (METADATA, INFORMATION...) before the data is ignored.
   }
   if (!sawDims) throw InputError(file + ": VTK header has no DIMENSIONS");
-  if (pointCount != header.dims.product())
+  if (pointCount < 0 || uint64_t(pointCount) != checkedProduct({uint64_t(header.dims.x), uint64_t(header.dims.y),
+                                                                 uint64_t(header.dims.z)}, file))
     throw InputError(file + ": VTK POINT_DATA " + std::to_string(pointCount) + " does not match DIMENSIONS " +
                      std::to_string(header.dims.x) + " x " + std::to_string(header.dims.y) + " x " +
                      std::to_string(header.dims.z));
