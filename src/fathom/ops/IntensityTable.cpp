@@ -64,8 +64,27 @@ void IntensityTable::apply(std::span<const float> input, std::span<float> output
   });
 }
 
+namespace {
+// Two breakpoints (window, simple maps): the formula of apply(double), as a loop the compiler
+// vectorizes (plain parameters, no aliasing). NaN falls through both tests and stays NaN.
+void applyTwoPoints(const float* __restrict input, float* __restrict output, int64_t count, double in0, double out0,
+                    double in1, double out1, double slope) {
+  for (int64_t index = 0; index < count; ++index) {
+    const double value = input[index];
+    double mapped = out0 + (value - in0) * slope;
+    mapped = value < in0 ? out0 : mapped;
+    mapped = value >= in1 ? out1 : mapped;
+    output[index] = float(mapped);
+  }
+}
+}  // namespace
+
 void IntensityTable::applyRow(const float* input, float* output, int64_t count) const {
   const size_t size = points_.size();
+  if (size == 2) {
+    applyTwoPoints(input, output, count, points_[0][0], points_[0][1], points_[1][0], points_[1][1], slopes_[0]);
+    return;
+  }
   if (size == 0) {
     std::copy(input, input + count, output);
     return;

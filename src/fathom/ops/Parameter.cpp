@@ -51,7 +51,7 @@ std::string describeRange(const ParamSpec& spec) {
         text += (index ? ", " : "") + spec.choices[index];
       return text;
     }
-    case ParamType::Points: return "list of [in, out] pairs with increasing 'in'";
+    case ParamType::Points: return "list of [in, out] pairs with non-decreasing 'in'";
     case ParamType::Integer:
     case ParamType::Number: {
       std::string prefix = spec.type == ParamType::Integer ? (spec.oddOnly ? "odd integer in " : "integer in ") : "";

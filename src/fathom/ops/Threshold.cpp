@@ -45,6 +45,18 @@ Threshold::Threshold(ParamSet params, const SourceInfo& source)
   params_ = std::move(params);
 }
 
+namespace {
+// A separate function with plain value parameters, so the compiler sees no aliasing and
+// vectorizes the loop.
+void keepInside(const float* __restrict source, float* __restrict target, int64_t count, float low, float high,
+                float background) {
+  for (int64_t x = 0; x < count; ++x) {
+    const float value = source[x];
+    target[x] = (value >= low) & (value <= high) ? value : background;
+  }
+}
+}  // namespace
+
 void Threshold::compute(const ConstBlock& input, const Block& output) const {
   const Box& out = output.box;
   const int64_t width = out.size().x;
@@ -56,14 +68,9 @@ void Threshold::compute(const ConstBlock& input, const Block& output) const {
       for (int64_t y = out.lower.y; y < out.upper.y; ++y) {
         const float* source = &input.at(out.lower.x, y, z);
         float* target = &output.at(out.lower.x, y, z);
-        if (exactBounds) {
-          for (int64_t x = 0; x < width; ++x) {
-            float value = source[x];
-            target[x] = value >= low && value <= high ? value : background;
-          }
-        } else {
+        if (exactBounds) keepInside(source, target, width, low, high, background);
+        else
           for (int64_t x = 0; x < width; ++x) target[x] = mapValue(source[x]);
-        }
       }
   });
 }
