@@ -1,19 +1,70 @@
-// Placeholder until the autotf command lands: it says so plainly and exits 2.
+// fathom autotf IN -o TF.json: a transfer function made from the boundary iso-values (the paper's
+// Fig. 2b): detected boundary intervals stretched onto bands, the rest suppressed, one colored
+// shaded layer per iso-value. Ready for `fathom render IN --tf TF.json`.
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <fstream>
 #include <iostream>
 
+#include "commands/CommandLine.h"
 #include "commands/Commands.h"
+#include "fathom/analysis/AutoTransferFunction.h"
+#include "fathom/core/Error.h"
+#include "fathom/io/OutputFile.h"
 
 namespace fathom::app {
+namespace {
+
+struct AutotfArgs {
+  InputOptions input;
+  std::string output;
+  std::vector<int> peaks;
+  double sigma = 1;
+  int channel = 0;
+  bool force = false;
+};
+
+int runAutotf(const AutotfArgs& args) {
+  checkWritable(args.output, args.force);
+  Volume volume = readVolume(args.input.path, args.input.readOptions());
+  IsovalueOptions options;
+  options.sigma = args.sigma;
+  ScaleIsovalues scale = findIsovalues(volume, args.channel, options);
+  AutoTransferFunction tf = buildAutoTransferFunction(scale, args.peaks);
+  std::string description = "fathom autotf " + args.input.path + ": boundary iso-values";
+  for (const Isovalue& isovalue : tf.isovalues) {
+    char text[96];
+    std::snprintf(text, sizeof text, " %.4g [%.4g, %.4g]", isovalue.value, isovalue.low, isovalue.high);
+    description += text;
+  }
+  nlohmann::json document = toDocument(tf, description);
+  writeAtomically(args.output, args.force, [&](const std::filesystem::path& temporary) {
+    std::ofstream stream(temporary, std::ios::binary);
+    stream << document.dump(2) << "\n";
+    if (!stream.flush()) throw IoError(args.output + ": cannot write");
+  });
+  std::printf("%s: %zu layer%s\n", args.output.c_str(), tf.isovalues.size(), tf.isovalues.size() == 1 ? "" : "s");
+  for (size_t index = 0; index < tf.isovalues.size(); ++index)
+    std::printf("  iso-value %.4g, interval [%.4g, %.4g], color %.2f %.2f %.2f, opacity %.2f\n", tf.isovalues[index].value,
+                tf.isovalues[index].low, tf.isovalues[index].high, tf.coloring.layers[index].color[0],
+                tf.coloring.layers[index].color[1], tf.coloring.layers[index].color[2], tf.coloring.layers[index].opacity);
+  return 0;
+}
+
+}  // namespace
 
 void addAutotfCommand(CLI::App& app, Action& action) {
-  CLI::App* command = app.add_subcommand("autotf", "(not built yet)");
-  command->allow_extras();
-  command->callback([&action] {
-    action = [] {
-      std::cerr << "fathom: 'autotf' is not implemented yet\n";
-      return 2;
-    };
-  });
+  auto args = std::make_shared<AutotfArgs>();
+  CLI::App* command = app.add_subcommand("autotf", "write a transfer function from the boundary iso-values");
+  args->input.add(*command);
+  command->add_option("-o,--output", args->output, "transfer-function document to write (.json)")->required();
+  command->add_option("--peaks", args->peaks, "keep these peaks (ranks as `fathom isovalues` lists them), e.g. 1,2")
+      ->delimiter(',');
+  command->add_option("--sigma", args->sigma, "detector scale in voxels (default 1)")->check(CLI::NonNegativeNumber);
+  command->add_option("--channel", args->channel, "channel (default 0)");
+  command->add_flag("--force", args->force, "replace an existing file");
+  command->callback([args, &action] { action = [args] { return runAutotf(*args); }; });
 }
 
 }  // namespace fathom::app

@@ -113,6 +113,16 @@ BoundaryField detectBoundaries(const Volume& volume, int channel, double sigma) 
           gx /= length;
           gy /= length;
           gz /= length;
+          // Near a face the clamped neighborhoods flatten the gradient across it, which makes
+          // false crests one or two voxels inside; a crest facing the boundary there is not
+          // trusted (axes of 5 voxels or fewer are left alone: nothing would remain).
+          const double direction[3] = {gx, gy, gz};
+          const int64_t position[3] = {x, y, z}, size[3] = {dims.x, dims.y, dims.z};
+          bool nearFace = false;
+          for (int axis = 0; axis < 3; ++axis)
+            nearFace |= size[axis] > 5 && std::abs(direction[axis]) > 0.3 &&
+                        (position[axis] < 2 || position[axis] >= size[axis] - 2);
+          if (nearFace) continue;
           double ahead = sampleTrilinear(magnitude, dims, double(x) + gx, double(y) + gy, double(z) + gz);
           double behind = sampleTrilinear(magnitude, dims, double(x) - gx, double(y) - gy, double(z) - gz);
           if (center < ahead || center < behind) continue;

@@ -1,0 +1,32 @@
+#pragma once
+// An automatic transfer function from boundary iso-values (the paper's Fig. 2b): an intensity
+// table that stretches each detected boundary interval [low, high] onto its own output band and
+// maps everything else to 0, plus one colored, shaded layer per band.
+#include <nlohmann/json_fwd.hpp>
+
+#include <vector>
+
+#include "fathom/analysis/BoundaryIsovalues.h"
+#include "fathom/ops/Parameter.h"
+#include "fathom/render/RenderSettings.h"
+
+namespace fathom {
+
+struct AutoTransferFunction {
+  std::vector<Isovalue> isovalues;  // the chosen peaks, by increasing value
+  ControlPoints points;             // intensity_map control points, original units -> [0, 1]
+  ColoringSettings coloring;        // one layer per iso-value, in output units
+  RenderSettings render;
+};
+
+// `ranks`: 1-based ranks of the peaks to keep (by prominence, as `fathom isovalues` lists them);
+// empty: every peak at least 10% as prominent as the first, at most four. Overlapping intervals
+// are cut halfway between their peaks. Throws ParameterError for a rank that does not exist or
+// when there are no peaks.
+AutoTransferFunction buildAutoTransferFunction(const ScaleIsovalues& scale, const std::vector<int>& ranks);
+
+// The transfer-function document: {"fathom": 1, "description", "steps": [intensity_map],
+// "coloring", "render"}.
+nlohmann::json toDocument(const AutoTransferFunction& transferFunction, const std::string& description);
+
+}  // namespace fathom

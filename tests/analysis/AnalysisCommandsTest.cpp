@@ -1,0 +1,112 @@
+// The histogram, isovalues and autotf commands end to end, on synthetic volumes written as NRRD.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <fstream>
+
+#include "SyntheticVolumes.h"
+#include "fathom/io/VolumeIO.h"
+#include "fathom/pipeline/TransferFunction.h"
+
+namespace fathom {
+namespace {
+
+std::filesystem::path writeBalls(const std::string& name) {
+  auto directory = test::temporaryDirectory(name);
+  auto path = directory / "balls.nrrd";
+  Volume balls = test::makeBalls({48, 48, 48}, 10, {{23.3, 24.1, 22.7, 18.3, 90}, {24.6, 23.2, 24.4, 8.7, 100}}, 1.5, 4);
+  writeVolume(balls, path);
+  return path;
+}
+
+TEST(IsovaluesCommand, JsonHasTheDocumentedShape) {
+  auto path = writeBalls("isovalues-json");
+  std::string out, err;
+  ASSERT_EQ(test::runFathom("isovalues '" + path.string() + "' --sigma 1,1.5 --json", &out, &err), 0) << err;
+  nlohmann::json json = nlohmann::json::parse(out);
+  ASSERT_TRUE(json.contains("scales"));
+  ASSERT_EQ(json["scales"].size(), 2u);
+  EXPECT_EQ(json["scales"][0]["sigma"], 1.0);
+  EXPECT_EQ(json["scales"][1]["sigma"], 1.5);
+  for (const auto& scale : json["scales"]) {
+    ASSERT_TRUE(scale["threshold"].is_number());
+    ASSERT_TRUE(scale["peaks"].is_array());
+    ASSERT_GE(scale["peaks"].size(), 2u);
+    double previous = INFINITY;
+    for (const auto& peak : scale["peaks"]) {
+      for (const char* key : {"value", "prominence", "count", "low", "high"}) ASSERT_TRUE(peak[key].is_number()) << key;
+      EXPECT_LE(peak["prominence"].get<double>(), previous);  // ordered by prominence
+      previous = peak["prominence"].get<double>();
+      EXPECT_LE(peak["low"].get<double>(), peak["value"].get<double>());
+      EXPECT_GE(peak["high"].get<double>(), peak["value"].get<double>());
+    }
+    // The two true boundaries (55 and 150, contrasts 90 and 100) are the top two.
+    std::vector<double> top{scale["peaks"][0]["value"], scale["peaks"][1]["value"]};
+    std::sort(top.begin(), top.end());
+    EXPECT_NEAR(top[0], 55, 9) << scale.dump();
+    EXPECT_NEAR(top[1], 150, 10) << scale.dump();
+  }
+  EXPECT_TRUE(json["persistent"].is_array());
+}
+
+TEST(IsovaluesCommand, TextTablesPerSlabAndErrors) {
+  auto path = writeBalls("isovalues-text");
+  std::string out, err;
+  ASSERT_EQ(test::runFathom("isovalues '" + path.string() + "' --sigma 1,2 --per-slab 3", &out, &err), 0) << err;
+  EXPECT_NE(out.find("multiscale"), std::string::npos);
+  EXPECT_NE(out.find("per slab"), std::string::npos);
+  EXPECT_NE(out.find("iso-value"), std::string::npos);
+  std::string json;
+  ASSERT_EQ(test::runFathom("isovalues '" + path.string() + "' --per-slab 3 --json", &json, &err), 0) << err;
+  EXPECT_EQ(nlohmann::json::parse(json)["slabs"].size(), 3u);
+  EXPECT_EQ(test::runFathom("isovalues '" + path.string() + "' --gradient-threshold 1 --gradient-quantile 0.5", &out, &err), 2);
+  EXPECT_EQ(test::runFathom("isovalues '" + path.string() + "' --channel 3", &out, &err), 2);
+  EXPECT_NE(err.find("channel"), std::string::npos);
+}
+
+TEST(IsovaluesCommand, PlotIsWrittenAndNotReplacedWithoutForce) {
+  auto path = writeBalls("isovalues-plot");
+  auto plot = path.parent_path() / "boundary.png";
+  std::string out, err;
+  ASSERT_EQ(test::runFathom("isovalues '" + path.string() + "' --plot '" + plot.string() + "'", &out, &err), 0) << err;
+  EXPECT_GT(std::filesystem::file_size(plot), 1000u);
+  EXPECT_EQ(test::runFathom("isovalues '" + path.string() + "' --plot '" + plot.string() + "'", &out, &err), 2);
+  EXPECT_EQ(test::runFathom("isovalues '" + path.string() + "' --plot '" + plot.string() + "' --force", &out, &err), 0);
+}
+
+TEST(HistogramCommand, WritesEveryFormat) {
+  auto path = writeBalls("histogram");
+  std::string out, err;
+  for (const char* extension : {".png", ".svg", ".csv", ".json"}) {
+    auto target = path.parent_path() / (std::string("histogram") + extension);
+    ASSERT_EQ(test::runFathom("histogram '" + path.string() + "' --bins 64 --log -o '" + target.string() + "'", &out, &err), 0)
+        << extension << ": " << err;
+    EXPECT_GT(std::filesystem::file_size(target), 100u) << extension;
+  }
+  std::ifstream csv(path.parent_path() / "histogram.csv");
+  int lines = 0;
+  for (std::string line; std::getline(csv, line);) ++lines;
+  EXPECT_EQ(lines, 65);
+  ASSERT_EQ(test::runFathom("histogram '" + path.string() + "'", &out, &err), 0) << err;
+  EXPECT_NE(out.find("peaks"), std::string::npos);
+  EXPECT_EQ(test::runFathom("histogram '" + path.string() + "' -o '" + (path.parent_path() / "x.bmp").string() + "'", &out, &err), 2);
+}
+
+TEST(AutotfCommand, WritesAValidDocumentAroundTheIsovalues) {
+  auto path = writeBalls("autotf");
+  auto tf = path.parent_path() / "tf.json";
+  std::string out, err;
+  ASSERT_EQ(test::runFathom("autotf '" + path.string() + "' -o '" + tf.string() + "'", &out, &err), 0) << err;
+  TransferFunction document = readTransferFunction(tf);
+  ASSERT_EQ(document.steps.size(), 1u);
+  EXPECT_EQ(document.steps[0].op, "intensity_map");
+  const auto& layers = document.coloring["layers"];
+  ASSERT_GE(layers.size(), 2u);
+  EXPECT_EQ(test::runFathom("autotf '" + path.string() + "' -o '" + tf.string() + "'", &out, &err), 2);  // exists
+  ASSERT_EQ(test::runFathom("autotf '" + path.string() + "' -o '" + tf.string() + "' --peaks 1 --force", &out, &err), 0) << err;
+  EXPECT_EQ(readTransferFunction(tf).coloring["layers"].size(), 1u);
+  EXPECT_EQ(test::runFathom("autotf '" + path.string() + "' -o '" + tf.string() + "' --peaks 40 --force", &out, &err), 2);
+}
+
+}  // namespace
+}  // namespace fathom

@@ -1,0 +1,90 @@
+#include "fathom/analysis/AutoTransferFunction.h"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "SyntheticVolumes.h"
+#include "fathom/core/Error.h"
+#include "fathom/ops/OperationRegistry.h"
+#include "fathom/pipeline/TransferFunction.h"
+#include "fathom/render/RenderSettingsJson.h"
+
+namespace fathom {
+namespace {
+
+ScaleIsovalues handMadePeaks() {
+  ScaleIsovalues scale;
+  // Ranked by prominence: 150 first, then 55, then a weak 12; 55's interval overlaps 80's.
+  scale.peaks = {{150, 100, 500, 140, 160}, {55, 80, 900, 45, 90}, {80, 30, 200, 70, 95}, {12, 2, 10, 10, 14}};
+  return scale;
+}
+
+float mapThrough(const ControlPoints& points, double value) {
+  auto map = createOperation("intensity_map", {{"points", points}}, {}, "test");
+  return map->mapValue(float(value));
+}
+
+TEST(AutoTransferFunction, BandsHoldTheIsovaluesAndTheRestMapsToZero) {
+  AutoTransferFunction tf = buildAutoTransferFunction(handMadePeaks(), {});
+  // Default: peaks at least 10% as prominent as the first: 150, 55, 80 (not 12), sorted by value.
+  ASSERT_EQ(tf.isovalues.size(), 3u);
+  EXPECT_EQ(tf.isovalues[0].value, 55);
+  EXPECT_EQ(tf.isovalues[1].value, 80);
+  EXPECT_EQ(tf.isovalues[2].value, 150);
+  ASSERT_EQ(tf.coloring.layers.size(), 3u);
+  for (size_t index = 1; index < tf.points.size(); ++index) EXPECT_GE(tf.points[index][0], tf.points[index - 1][0]);
+  for (size_t index = 0; index < 3; ++index) {
+    const ColorLayer& layer = tf.coloring.layers[index];
+    // The iso-value lands on its layer's center, where the layer is most opaque.
+    EXPECT_NEAR(mapThrough(tf.points, tf.isovalues[index].value), layer.center, 1e-6);
+    EXPECT_LT(layer.low, layer.center);
+    EXPECT_LT(layer.center, layer.high);
+    if (index > 0) {
+      EXPECT_GT(layer.low, tf.coloring.layers[index - 1].high);  // distinct bands
+    }
+  }
+  // Outside every interval: suppressed.
+  for (double value : {0.0, 30.0, 120.0, 200.0}) EXPECT_EQ(mapThrough(tf.points, value), 0.0f) << value;
+  // Distinct colors, lowest skin-toned, highest bone-white.
+  EXPECT_NE(tf.coloring.layers[0].color, tf.coloring.layers[1].color);
+  EXPECT_NE(tf.coloring.layers[1].color, tf.coloring.layers[2].color);
+  EXPECT_GT(tf.coloring.layers[0].color[0], tf.coloring.layers[0].color[2]);  // warm
+  EXPECT_GT(tf.coloring.layers[2].color[2], 0.85);                             // near white
+}
+
+TEST(AutoTransferFunction, ChosenPeaksAndErrors) {
+  AutoTransferFunction tf = buildAutoTransferFunction(handMadePeaks(), {4, 1});
+  ASSERT_EQ(tf.isovalues.size(), 2u);
+  EXPECT_EQ(tf.isovalues[0].value, 12);
+  EXPECT_EQ(tf.isovalues[1].value, 150);
+  EXPECT_THROW(buildAutoTransferFunction(handMadePeaks(), {5}), ParameterError);
+  EXPECT_THROW(buildAutoTransferFunction(ScaleIsovalues{}, {}), ParameterError);
+}
+
+TEST(AutoTransferFunction, DocumentIsAValidTransferFunction) {
+  AutoTransferFunction tf = buildAutoTransferFunction(handMadePeaks(), {});
+  nlohmann::json document = toDocument(tf, "test");
+  TransferFunction parsed = parseTransferFunction(document, "autotf");
+  ASSERT_EQ(parsed.steps.size(), 1u);
+  EXPECT_EQ(parsed.steps[0].op, "intensity_map");
+  ColoringSettings coloring = readColoringSettings(parsed.coloring, "/coloring");
+  ASSERT_EQ(coloring.layers.size(), 3u);
+  EXPECT_TRUE(coloring.shading);
+  RenderSettings render = readRenderSettings(parsed.render, "/render");
+  EXPECT_EQ(render.mode, "dvr");
+}
+
+TEST(AutoTransferFunction, IntervalsFromSyntheticBallsContainTheTrueIsovalues) {
+  Volume balls = test::makeBalls({64, 64, 64}, 10, {{31.3, 32.1, 30.7, 25.3, 90}, {33.6, 30.2, 32.4, 11.7, 100}}, 1.5, 5);
+  AutoTransferFunction tf = buildAutoTransferFunction(findIsovalues(balls, 0, {}), {});
+  for (double truth : {55.0, 150.0}) {
+    bool inside = false;
+    for (size_t index = 0; index < tf.isovalues.size(); ++index)
+      inside |= mapThrough(tf.points, truth) >= float(tf.coloring.layers[index].low) &&
+                mapThrough(tf.points, truth) <= float(tf.coloring.layers[index].high);
+    EXPECT_TRUE(inside) << "iso-value " << truth << " falls outside every stretched interval";
+  }
+}
+
+}  // namespace
+}  // namespace fathom
