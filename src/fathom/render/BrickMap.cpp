@@ -28,8 +28,12 @@ BrickMap::BrickMap(Field& field) : field_(field), brickSize_(field.brickSize()) 
   minimum_ = std::make_unique<float[]>(count);
   maximum_ = std::make_unique<float[]>(count);
 
-  constexpr int64_t tile = 8;
+  if (brickSize_ < kTile) throw Error("field brick size " + std::to_string(brickSize_) + " is below the renderer's tile size 8");
+  constexpr int64_t tile = kTile;
   Index3 tiles{(dims.x + tile - 1) / tile, (dims.y + tile - 1) / tile, (dims.z + tile - 1) / tile};
+  tileCounts_ = tiles;
+  tileMinimum_ = std::make_unique<float[]>(size_t(tiles.product()));
+  tileMaximum_ = std::make_unique<float[]>(size_t(tiles.product()));
   uint64_t voxels = checkedProduct({uint64_t(tiles.x), uint64_t(tiles.y), uint64_t(tiles.z), uint64_t(tile * tile * tile)},
                                    "render copy");
   checkAllocation(voxels * sizeof(float), "the renderer's copy of the field");
@@ -76,20 +80,48 @@ void BrickMap::recordRange(int64_t bx, int64_t by, int64_t bz) {
   Box box = brickBox(bx, by, bz);
   const Grid& grid = field_.grid();
   const float* values = field_.values().data();
-  float low = std::numeric_limits<float>::infinity(), high = -low;
+  constexpr float infinity = std::numeric_limits<float>::infinity();
+  Box tiles{{box.lower.x / kTile, box.lower.y / kTile, box.lower.z / kTile},
+            {(box.upper.x + kTile - 1) / kTile, (box.upper.y + kTile - 1) / kTile, (box.upper.z + kTile - 1) / kTile}};
+  for (int64_t tz = tiles.lower.z; tz < tiles.upper.z; ++tz)
+    for (int64_t ty = tiles.lower.y; ty < tiles.upper.y; ++ty)
+      for (int64_t tx = tiles.lower.x; tx < tiles.upper.x; ++tx)
+        tileMinimum_[size_t(tileIndex(tx, ty, tz))] = infinity, tileMaximum_[size_t(tileIndex(tx, ty, tz))] = -infinity;
   for (int64_t z = box.lower.z; z < box.upper.z; ++z)
     for (int64_t y = box.lower.y; y < box.upper.y; ++y) {
       const float* row = values + grid.index(box.lower.x, y, z);
       float* tiledRow = tiled_.get() + offsets_[1][size_t(y)] + offsets_[2][size_t(z)];
       const int64_t* offsetX = offsets_[0].data() + box.lower.x;
       for (int64_t x = 0; x < box.upper.x - box.lower.x; ++x) tiledRow[offsetX[x]] = row[x];
-      for (int64_t x = 0; x < box.upper.x - box.lower.x; ++x) {
-        // NaN compares false both ways and would vanish from the range; treat it as "anything".
-        float value = std::isnan(row[x]) ? -std::numeric_limits<float>::infinity() : row[x];
-        low = std::min(low, value);
-        high = std::max(high, std::isnan(row[x]) ? std::numeric_limits<float>::infinity() : value);
+      // A tile's range also covers the first voxel layer after it when that layer is in the same
+      // brick: samples up to the next tile then read only ranged voxels, so the seam that is
+      // never skipped is one voxel per brick, not per tile.
+      int64_t tileY[2] = {y / kTile, (y % kTile == 0 && y > box.lower.y) ? y / kTile - 1 : -1};
+      int64_t tileZ[2] = {z / kTile, (z % kTile == 0 && z > box.lower.z) ? z / kTile - 1 : -1};
+      for (int64_t x0 = box.lower.x; x0 < box.upper.x; x0 += kTile) {
+        float low = infinity, high = -infinity;
+        for (int64_t x = x0; x < std::min(x0 + kTile + 1, box.upper.x); ++x) {
+          float value = row[x - box.lower.x];
+          // NaN compares false both ways and would vanish from a range; let it mean "anything".
+          low = std::min(low, std::isnan(value) ? -infinity : value);
+          high = std::max(high, std::isnan(value) ? infinity : value);
+        }
+        for (int64_t ty : tileY)
+          for (int64_t tz : tileZ) {
+            if (ty < 0 || tz < 0) continue;
+            size_t tile = size_t(tileIndex(x0 / kTile, ty, tz));
+            tileMinimum_[tile] = std::min(tileMinimum_[tile], low);
+            tileMaximum_[tile] = std::max(tileMaximum_[tile], high);
+          }
       }
     }
+  float low = infinity, high = -infinity;
+  for (int64_t tz = tiles.lower.z; tz < tiles.upper.z; ++tz)
+    for (int64_t ty = tiles.lower.y; ty < tiles.upper.y; ++ty)
+      for (int64_t tx = tiles.lower.x; tx < tiles.upper.x; ++tx) {
+        low = std::min(low, tileMinimum_[size_t(tileIndex(tx, ty, tz))]);
+        high = std::max(high, tileMaximum_[size_t(tileIndex(tx, ty, tz))]);
+      }
   int64_t brick = brickIndex(bx, by, bz);
   minimum_[size_t(brick)] = low;
   maximum_[size_t(brick)] = high;

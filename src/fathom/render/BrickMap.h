@@ -43,6 +43,19 @@ class BrickMap {
     maximum = maximum_[size_t(brick)];
     return true;
   }
+  // Value range of the 8^3 tile (tx, ty, tz), when its brick is computed: the finer grid that
+  // empty-space skipping uses. Where the next tile along an axis is in the same brick, the range
+  // includes that tile's first voxel layer (see VolumeRenderer's skip regions).
+  static constexpr int64_t kTile = 8;
+  Index3 tileCounts() const { return tileCounts_; }
+  int64_t tileIndex(int64_t tx, int64_t ty, int64_t tz) const { return (tz * tileCounts_.y + ty) * tileCounts_.x + tx; }
+  bool tileRange(int64_t tx, int64_t ty, int64_t tz, float& minimum, float& maximum) const {
+    int shift = brickShift_ - 3;
+    if (!ready(brickIndex(tx >> shift, ty >> shift, tz >> shift))) return false;
+    minimum = tileMinimum_[size_t(tileIndex(tx, ty, tz))];
+    maximum = tileMaximum_[size_t(tileIndex(tx, ty, tz))];
+    return true;
+  }
   // Learns the ranges of every brick the field has already computed (in parallel); returns
   // whether all bricks are computed.
   bool learnComputed();
@@ -68,6 +81,8 @@ class BrickMap {
   std::unique_ptr<std::atomic<uint8_t>[]> touched_;
   std::unique_ptr<float[]> minimum_, maximum_;
   std::unique_ptr<float[]> tiled_;
+  Index3 tileCounts_;
+  std::unique_ptr<float[]> tileMinimum_, tileMaximum_;
   std::vector<int64_t> offsets_[3];
 };
 

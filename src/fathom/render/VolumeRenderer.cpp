@@ -97,9 +97,9 @@ struct FrameSetup {
   std::vector<float> isoValues;
   std::optional<float> gradientThreshold;
   float attenuation;
-  bool skipping;  // all channels share one brick layout
-  int brickShift;
-  Index3 brickCounts;
+  bool skipping;
+  Index3 tileCounts;
+  int64_t brickSize;
   // Per visible channel:
   int channelCount = 0;
   BrickMap* maps[kMaxChannels];
@@ -175,32 +175,35 @@ class RayTracer {
   }
 
  private:
-  // The brick region around position p that samples inside read only that brick's voxels; the
-  // ray's parameter at which it leaves the region, or -1 when p sits in the one-voxel seam
-  // between bricks (those samples are never skipped).
-  double regionExit(const float p[3], double t, int64_t& brick) const {
-    double size = double(1 << frame_.brickShift), exit = tFar_;
-    int64_t b[3];
+  // The tile (8^3 voxels) region around position p that samples inside read only that tile's
+  // voxels; the ray's parameter at which it leaves the region, or -1 when p sits in the one-voxel
+  // seam between tiles (those samples are never skipped).
+  double regionExit(const float p[3], double t, int64_t tile[3]) const {
+    constexpr double size = double(BrickMap::kTile);
+    double exit = tFar_;
     for (int axis = 0; axis < 3; ++axis) {
-      int64_t count = frame_.brickCounts[axis];
-      b[axis] = std::clamp<int64_t>(int64_t(std::floor(p[axis] / size)), 0, count - 1);
-      double low = b[axis] == 0 ? -1e30 : double(b[axis]) * size;
-      double high = b[axis] == count - 1 ? 1e30 : double(b[axis] + 1) * size - 1;
+      int64_t count = frame_.tileCounts[axis];
+      int64_t b = std::clamp<int64_t>(int64_t(std::floor(p[axis] / size)), 0, count - 1);
+      double low = b == 0 ? -1e30 : double(b) * size;
+      // Up to the next tile when the tile's range includes the next voxel layer (same brick),
+      // otherwise up to its own last voxel: the seam after it reads the next brick.
+      bool seamAfter = (int64_t(b + 1) * BrickMap::kTile) % frame_.brickSize == 0;
+      double high = b == count - 1 ? 1e30 : double(b + 1) * size - (seamAfter ? 1 : 0);
       if (p[axis] > high || p[axis] < low) return -1;
       double d = direction_[axis];
       if (d > 0) exit = std::min(exit, (high - origin_[axis]) / d);
       if (d < 0) exit = std::min(exit, (low - origin_[axis]) / d);
+      tile[axis] = b;
     }
-    brick = frame_.maps[0]->brickIndex(b[0], b[1], b[2]);
     return std::max(exit, t);
   }
 
   template <Mode mode>
-  bool canSkip(int64_t brick, const float* best) const {
+  bool canSkip(const int64_t tile[3], const float* best) const {
     if constexpr (mode == Mode::Average || mode == Mode::AttenuatedMip || mode == Mode::Boundary) return false;
     for (int c = 0; c < frame_.channelCount; ++c) {
       float low, high;
-      if (!frame_.maps[c]->range(brick, low, high)) return false;
+      if (!frame_.maps[c]->tileRange(tile[0], tile[1], tile[2], low, high)) return false;
       if constexpr (mode == Mode::Dvr) {
         if (frame_.tables[c]->anyOpacity(low, high)) return false;
       } else if constexpr (mode == Mode::Mip) {
@@ -272,11 +275,11 @@ class RayTracer {
       if (t > tLast) break;
       float p[3] = {origin_[0] + direction_[0] * t, origin_[1] + direction_[1] * t, origin_[2] + direction_[2] * t};
       if (frame_.skipping && t >= exit) {
-        int64_t brick = 0;
-        exit = regionExit(p, t, brick);
+        int64_t tile[3];
+        exit = regionExit(p, t, tile);
         if (exit < 0) {
           exit = t;  // in a seam: look again at the next sample
-        } else if (canSkip<mode>(brick, best)) {
+        } else if (canSkip<mode>(tile, best)) {
           int64_t next = int64_t(std::floor(exit / step - offset_)) + 1;
           // An iso ray resumes at the last position inside the brick, so the crossing is
           // bracketed exactly as it would be without skipping.
@@ -534,8 +537,8 @@ Image VolumeRenderer::render(const RenderSettings& settings, RenderStats* stats,
   }
   (void)allComputed;
   if (frame.channelCount > 0) {
-    frame.brickShift = frame.maps[0]->brickShift();
-    frame.brickCounts = frame.maps[0]->counts();
+    frame.tileCounts = frame.maps[0]->tileCounts();
+    frame.brickSize = frame.maps[0]->brickSize();
   } else {
     frame.skipping = false;
   }
