@@ -249,9 +249,16 @@ class RayTracer {
     return fa != fb ? ta + (tb - ta) * fa / (fa - fb) : 0.5f * (ta + tb);
   }
 
+  // One channel (the common case) is a compile-time constant, so per-channel state stays in registers.
   template <Mode mode>
   void march(float out[4]) {
-    const int channels = frame_.channelCount;
+    if (frame_.channelCount == 1) return marchChannels<mode, 1>(out);
+    marchChannels<mode, 0>(out);
+  }
+
+  template <Mode mode, int fixedChannels>
+  void marchChannels(float out[4]) {
+    const int channels = fixedChannels > 0 ? fixedChannels : frame_.channelCount;
     const float step = frame_.step;
     float best[kMaxChannels], sum[kMaxChannels];
     for (int c = 0; c < channels; ++c) {
