@@ -43,8 +43,14 @@ TEST(AutoTransferFunction, BandsHoldTheIsovaluesAndTheRestMapsToZero) {
       EXPECT_GT(layer.low, tf.coloring.layers[index - 1].high);  // distinct bands
     }
   }
-  // Outside every interval: suppressed.
-  for (double value : {0.0, 30.0, 120.0, 200.0}) EXPECT_EQ(mapThrough(tf.points, value), 0.0f) << value;
+  // Outside every interval: squeezed into a gap, where no layer is opaque; the map is monotonic.
+  for (double value : {0.0, 30.0, 120.0, 200.0})
+    for (const ColorLayer& layer : tf.coloring.layers) {
+      float mapped = mapThrough(tf.points, value);
+      EXPECT_TRUE(mapped <= layer.low || mapped >= layer.high) << value << " -> " << mapped;
+    }
+  for (double value = 0; value < 200; value += 0.5)
+    EXPECT_LE(mapThrough(tf.points, value), mapThrough(tf.points, value + 0.5)) << value;
   // Distinct colors, lowest skin-toned, highest bone-white.
   EXPECT_NE(tf.coloring.layers[0].color, tf.coloring.layers[1].color);
   EXPECT_NE(tf.coloring.layers[1].color, tf.coloring.layers[2].color);

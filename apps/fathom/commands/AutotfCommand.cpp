@@ -31,7 +31,11 @@ int runAutotf(const AutotfArgs& args) {
   IsovalueOptions options;
   options.sigma = args.sigma;
   ScaleIsovalues scale = findIsovalues(volume, args.channel, options);
-  AutoTransferFunction tf = buildAutoTransferFunction(scale, args.peaks);
+  std::span<const float> values = volume.channel(args.channel);
+  // Finely binned (whole values for 8/16-bit data): the valleys between plateaus must not be
+  // blurred by the coarse bins of the boundary histogram.
+  Histogram density = computeHistogram(values, {.bins = 4096, .integerValues = holdsWholeNumbers(values)});
+  AutoTransferFunction tf = buildAutoTransferFunction(scale, args.peaks, &density);
   std::string description = "fathom autotf " + args.input.path + ": boundary iso-values";
   for (const Isovalue& isovalue : tf.isovalues) {
     char text[96];
@@ -46,7 +50,7 @@ int runAutotf(const AutotfArgs& args) {
   });
   std::printf("%s: %zu layer%s\n", args.output.c_str(), tf.isovalues.size(), tf.isovalues.size() == 1 ? "" : "s");
   for (size_t index = 0; index < tf.isovalues.size(); ++index)
-    std::printf("  iso-value %.4g, interval [%.4g, %.4g], color %.2f %.2f %.2f, opacity %.2f\n", tf.isovalues[index].value,
+    std::printf("  iso-value %.4g, peak interval [%.4g, %.4g], color %.2f %.2f %.2f, opacity %.2f\n", tf.isovalues[index].value,
                 tf.isovalues[index].low, tf.isovalues[index].high, tf.coloring.layers[index].color[0],
                 tf.coloring.layers[index].color[1], tf.coloring.layers[index].color[2], tf.coloring.layers[index].opacity);
   return 0;

@@ -37,7 +37,7 @@ int runHistogram(const HistogramArgs& args) {
   if (int(peaks.size()) > args.peaks) peaks.resize(size_t(args.peaks));
 
   HistogramPlot plot;
-  plot.title = args.input.path + (volume.channelCount() > 1 ? ", channel " + std::to_string(args.channel) : "");
+  plot.title = std::filesystem::path(args.input.path).filename().string() + (volume.channelCount() > 1 ? ", channel " + std::to_string(args.channel) : "");
   plot.bars = histogram;
   plot.line = smooth;
   plot.logCounts = args.log;

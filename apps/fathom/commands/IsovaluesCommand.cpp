@@ -116,7 +116,7 @@ int runIsovalues(const IsovaluesArgs& args) {
   }
 
   if (!args.plot.empty()) {
-    HistogramPlot plot = boundaryHistogramPlot(scales.front(), args.input.path);
+    HistogramPlot plot = boundaryHistogramPlot(scales.front(), std::filesystem::path(args.input.path).filename().string());
     writePlot(plot, args.plot, args.force);
   }
 

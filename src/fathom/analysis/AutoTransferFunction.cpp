@@ -6,6 +6,7 @@
 #include <array>
 #include <string>
 
+#include "fathom/analysis/Smoothing.h"
 #include "fathom/core/Error.h"
 #include "fathom/render/RenderSettingsJson.h"
 
@@ -27,7 +28,8 @@ std::array<double, 3> layerColor(size_t index, size_t count) {
 
 }  // namespace
 
-AutoTransferFunction buildAutoTransferFunction(const ScaleIsovalues& scale, const std::vector<int>& ranks) {
+AutoTransferFunction buildAutoTransferFunction(const ScaleIsovalues& scale, const std::vector<int>& ranks,
+                                               const Histogram* volumeHistogram) {
   if (scale.peaks.empty())
     throw ParameterError("autotf: no boundary iso-values were found (try another --sigma or a lower gradient threshold)");
   AutoTransferFunction result;
@@ -52,26 +54,50 @@ AutoTransferFunction buildAutoTransferFunction(const ScaleIsovalues& scale, cons
     lows[index] = std::min(result.isovalues[index].low, result.isovalues[index].value);
     highs[index] = std::max(result.isovalues[index].high, result.isovalues[index].value);
   }
+  // Keep each interval inside the valley between the plateaus it separates: walking out from the
+  // iso-value, stop where the whole volume's (smoothed) density climbs to 4 times its density at
+  // the iso-value. Otherwise a wide interval can swallow a plateau (air next to the field of
+  // view's edge, say) and fill the picture with fog.
+  if (volumeHistogram && volumeHistogram->binCount() > 2) {
+    Histogram density = smoothed(*volumeHistogram, 1.0);
+    for (size_t index = 0; index < count; ++index) {
+      int center = density.binOf(result.isovalues[index].value);
+      double limit = 4.0 * std::max(density.counts[size_t(center)], 1.0);
+      int left = center, right = center;
+      while (left > 0 && density.counts[size_t(left - 1)] <= limit && density.valueAt(left) > lows[index]) --left;
+      while (right + 1 < density.binCount() && density.counts[size_t(right + 1)] <= limit &&
+             density.valueAt(right + 1) < highs[index])
+        ++right;
+      lows[index] = std::max(lows[index], density.valueAt(left));
+      highs[index] = std::min(highs[index], density.valueAt(right + 1));
+      lows[index] = std::min(lows[index], result.isovalues[index].value);
+      highs[index] = std::max(highs[index], result.isovalues[index].value);
+    }
+  }
   const double span = std::max(1e-9, *std::max_element(highs.begin(), highs.end()) - lows.front());
-  const double epsilon = 1e-4 * span;  // the jump from 0 onto a band and back
+  const double epsilon = 1e-4 * span;  // keeps neighboring intervals apart
   for (size_t index = 0; index + 1 < count; ++index)
     if (highs[index] + 2 * epsilon > lows[index + 1]) {
       double middle = 0.5 * (result.isovalues[index].value + result.isovalues[index + 1].value);
       highs[index] = std::min(highs[index], middle - 1.5 * epsilon);
       lows[index + 1] = std::max(lows[index + 1], middle + 1.5 * epsilon);
     }
-  // Bands of equal width in [0, 1], with gaps of zero between them: band i is
-  // [(2i+1)/(2n+1), (2i+2)/(2n+1)].
+  // Bands of equal width in [0, 1] with gaps between them: band i is [(2i+1)/(2n+1), (2i+2)/(2n+1)].
+  // The map is monotonic and continuous: each interval is stretched over its band, and the rest
+  // of the intensities is squeezed into the gaps, where no layer has any opacity. (Mapping the
+  // rest to a literal 0 would make the processed field jump at every interval's ends; the
+  // renderer's interpolation across such a jump passes through the lower bands and draws false
+  // surfaces, and the shading normals of a step field are noise.)
   const double unit = 1.0 / double(2 * count + 1);
-  result.points.push_back({lows.front() - epsilon, 0.0});
+  const double rangeLow = std::min(scale.histogram.low, lows.front() - epsilon);
+  const double rangeHigh = std::max(scale.histogram.high, highs.back() + epsilon);
+  result.points.push_back({rangeLow, 0.0});
   for (size_t index = 0; index < count; ++index) {
     double bandLow = unit * double(2 * index + 1), bandHigh = bandLow + unit, bandMiddle = 0.5 * (bandLow + bandHigh);
     double low = lows[index], high = highs[index], value = std::clamp(result.isovalues[index].value, low, high);
-    if (index > 0 && low - epsilon > result.points.back()[0]) result.points.push_back({low - epsilon, 0.0});
-    result.points.push_back({low, bandLow});
+    if (low > result.points.back()[0]) result.points.push_back({low, bandLow});
     if (value > low && value < high) result.points.push_back({value, bandMiddle});
     result.points.push_back({high, bandHigh});
-    result.points.push_back({high + epsilon, 0.0});
 
     ColorLayer layer;
     layer.low = bandLow;
@@ -82,6 +108,7 @@ AutoTransferFunction buildAutoTransferFunction(const ScaleIsovalues& scale, cons
     layer.opacity = count == 1 ? 0.8 : 0.2 + 0.7 * double(index) / double(count - 1);
     result.coloring.layers.push_back(layer);
   }
+  if (rangeHigh > result.points.back()[0]) result.points.push_back({rangeHigh, 1.0});
   result.coloring.range = std::array<double, 2>{0.0, 1.0};
   result.coloring.shading = true;
   result.render.mode = "dvr";

@@ -1,7 +1,8 @@
 #pragma once
 // An automatic transfer function from boundary iso-values (the paper's Fig. 2b): an intensity
 // table that stretches each detected boundary interval [low, high] onto its own output band and
-// maps everything else to 0, plus one colored, shaded layer per band.
+// squeezes everything else into the transparent gaps between bands, plus one colored, shaded
+// layer per band.
 #include <nlohmann/json_fwd.hpp>
 
 #include <vector>
@@ -14,16 +15,18 @@ namespace fathom {
 
 struct AutoTransferFunction {
   std::vector<Isovalue> isovalues;  // the chosen peaks, by increasing value
-  ControlPoints points;             // intensity_map control points, original units -> [0, 1]
+  ControlPoints points;             // intensity_map control points, original units -> [0, 1], monotonic
   ColoringSettings coloring;        // one layer per iso-value, in output units
   RenderSettings render;
 };
 
 // `ranks`: 1-based ranks of the peaks to keep (by prominence, as `fathom isovalues` lists them);
 // empty: every peak at least 10% as prominent as the first, at most four. Overlapping intervals
-// are cut halfway between their peaks. Throws ParameterError for a rank that does not exist or
-// when there are no peaks.
-AutoTransferFunction buildAutoTransferFunction(const ScaleIsovalues& scale, const std::vector<int>& ranks);
+// are cut halfway between their peaks; with `volumeHistogram` (the whole channel, finely binned) they are also kept inside the density valley around their iso-value, so that no
+// plateau falls inside one. Throws ParameterError for a rank that does not exist or when there
+// are no peaks.
+AutoTransferFunction buildAutoTransferFunction(const ScaleIsovalues& scale, const std::vector<int>& ranks,
+                                               const Histogram* volumeHistogram = nullptr);
 
 // The transfer-function document: {"fathom": 1, "description", "steps": [intensity_map],
 // "coloring", "render"}.

@@ -191,7 +191,9 @@ Image renderPlotPng(const HistogramPlot& plot) {
            plot.xLabel, kAxis, scale);
   std::string yTitle = plot.yLabel + (plot.logCounts ? " (log)" : "");
   drawText(image, 10, plotTop + int(frame.plotHeight()) / 2 + textWidth(yTitle, scale) / 2, yTitle, kAxis, scale, true);
-  drawText(image, plotLeft, 12, plot.title, kAxis, scale);
+  // A long title (a path) drops to the small font rather than run off the picture.
+  int titleScale = textWidth(plot.title, scale) <= plot.width - plotLeft - 10 ? scale : 1;
+  drawText(image, plotLeft, titleScale == scale ? 12 : 16, plot.title, kAxis, titleScale);
   return image;
 }
 
