@@ -26,6 +26,38 @@ void expectTableMatchesMapValue(const Operation& op, std::vector<float> probes) 
 }
 }  // namespace
 
+// compute() runs specialized row loops (two points, up to 16, more); each must give exactly
+// mapValue's floats, including at breakpoints, duplicates (jumps), outside and NaN.
+TEST(PointwiseOps, ComputeEqualsMapValueForEveryVoxel) {
+  std::vector<float> probes{0.0f, 0.1f, 0.25f, 0.5f, 0.5f, 0.75f, 0.9f, 1.0f, -3.0f, 7.0f, std::nanf("")};
+  std::mt19937 generator(17);
+  std::uniform_real_distribution<float> distribution(-0.2f, 1.2f);
+  while (probes.size() < 4096) probes.push_back(distribution(generator));
+  for (float probe : std::vector<float>(probes.begin(), probes.begin() + 10))
+    probes.push_back(std::nextafter(probe, 2.0f)), probes.push_back(std::nextafter(probe, -2.0f));
+  const int64_t count = int64_t(probes.size());
+  Volume volume = makeVolume({count, 1, 1}, [&](int64_t x, int64_t, int64_t) { return probes[size_t(x)]; });
+  std::vector<std::pair<std::string, ParamMap>> cases{
+      {"intensity_map", {{"points", ControlPoints{{0.25, 1}}}}},
+      {"intensity_map", {{"points", ControlPoints{{0.1, 0.9}, {0.9, 0.2}}}}},
+      {"intensity_map", {{"points", ControlPoints{{0.1, 0.9}, {0.5, 0.0}, {0.5, 1.0}, {0.75, 0.3}, {1.0, 0.6}}}}},
+      {"window", {{"low", 0.25}, {"high", 0.75}}},
+      {"threshold", {{"low", 0.1}, {"high", 0.9}}},
+      {"equalize", {{"bins", 1000.0}}}};
+  ControlPoints many;
+  for (int index = 0; index < 16; ++index) many.push_back({index / 15.0, (index * 7 % 5) / 4.0});
+  cases.push_back({"intensity_map", {{"points", many}}});
+  for (auto& [name, params] : cases) {
+    auto op = makeOp(name, params, volume);
+    auto result = computeWhole(*op, volume);
+    for (size_t index = 0; index < probes.size(); ++index) {
+      float expected = op->mapValue(probes[index]);
+      if (std::isnan(expected)) EXPECT_TRUE(std::isnan(result[index])) << name;
+      else EXPECT_EQ(result[index], expected) << name << " at " << probes[index];
+    }
+  }
+}
+
 TEST(IntensityMapOp, MapsThroughPointsAndClamps) {
   Volume volume = rampVolume();
   auto op = makeOp("intensity_map", {{"points", ControlPoints{{10, 100}, {20, 0}, {50, 30}}}}, volume);

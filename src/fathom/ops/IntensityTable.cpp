@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "fathom/core/Error.h"
@@ -79,6 +80,33 @@ void applyTwoPoints(const float* __restrict input, float* __restrict output, int
 }
 }  // namespace
 
+// Up to 16 breakpoints: the segment is the number of inner breakpoints <= value (a fixed loop
+// over a padded copy, no branches), then the formula of apply(double), so both give identical
+// floats; NaN compares false everywhere and stays NaN.
+void IntensityTable::applySmall(const float* __restrict input, float* __restrict output, int64_t count) const {
+  constexpr int capacity = 16;
+  double inner[capacity], starts[capacity], levels[capacity], slopes[capacity];
+  const int size = int(points_.size());
+  for (int index = 0; index < capacity; ++index) {
+    inner[index] = index + 1 < size - 1 ? points_[size_t(index + 1)][0] : std::numeric_limits<double>::infinity();
+    const size_t point = size_t(std::min(index, size - 1));
+    starts[index] = points_[point][0];
+    levels[index] = points_[point][1];
+    slopes[index] = slopes_[point];
+  }
+  const double first = points_.front()[0], last = points_.back()[0];
+  const double firstLevel = points_.front()[1], lastLevel = points_.back()[1];
+  for (int64_t index = 0; index < count; ++index) {
+    const double value = input[index];
+    int segment = 0;
+    for (int point = 0; point < capacity - 1; ++point) segment += inner[point] <= value;
+    double mapped = levels[segment] + (value - starts[segment]) * slopes[segment];
+    mapped = value < first ? firstLevel : mapped;
+    mapped = value >= last ? lastLevel : mapped;
+    output[index] = float(mapped);
+  }
+}
+
 void IntensityTable::applyRow(const float* input, float* output, int64_t count) const {
   const size_t size = points_.size();
   if (size == 2) {
@@ -93,18 +121,7 @@ void IntensityTable::applyRow(const float* input, float* output, int64_t count) 
     for (int64_t index = 0; index < count; ++index) output[index] = apply(input[index]);
     return;
   }
-  // Small tables: the segment is the number of inner breakpoints <= value, found without
-  // branches; then the same formula as apply(double), so both give identical floats.
-  const double first = points_.front()[0], last = points_.back()[0];
-  for (int64_t index = 0; index < count; ++index) {
-    const double value = input[index];
-    size_t segment = 0;
-    for (size_t point = 1; point + 1 < size; ++point) segment += points_[point][0] <= value;
-    double mapped = points_[segment][1] + (value - points_[segment][0]) * slopes_[segment];
-    mapped = value < first ? points_.front()[1] : mapped;
-    mapped = value >= last ? points_.back()[1] : mapped;
-    output[index] = std::isnan(value) ? float(value) : float(mapped);
-  }
+  applySmall(input, output, count);
 }
 
 IntensityTable IntensityTable::compose(const IntensityTable& first, const IntensityTable& second) {
