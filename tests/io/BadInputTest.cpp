@@ -134,6 +134,9 @@ TEST(BadInput, FoundByFuzzing) {
   writeText(folder / "c.vtk", "# vtk DataFile Version 3.0\nx\nASCII\nDATASET STRUCTURED_POINTS\n"
                               "DIMENSIONS 1000000000 1000000000000000 1000\nPOINT_DATA 24\nSCALARS s float\n1\n");
   expectInputFailure(folder / "c.vtk");
+  // The header ends the file without a newline: the data offset once pointed past the end.
+  writeText(folder / "d.mha", "NDims = 3\nDimSize = 4 3 2\nElementType = MET_UCHAR\nElementDataFile = LOCAL");
+  expectInputFailure(folder / "d.mha");
 }
 
 TEST(BadInput, MissingDataFiles) {

@@ -76,7 +76,8 @@ bool nextLine(std::string_view text, size_t& position, std::string_view& line) {
   if (end == std::string_view::npos) end = text.size();
   line = text.substr(position, end - position);
   if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-  position = end + 1;
+  // Never past the end: callers use `position` as the offset of what follows the header.
+  position = end < text.size() ? end + 1 : text.size();
   return true;
 }
 
