@@ -35,10 +35,14 @@ void writeMetaImage(const Volume& volume, const std::filesystem::path& target, c
   if (compress) header += "CompressedDataSize = " + std::to_string(data.size()) + "\n";
   header += "TransformMatrix =";
   for (int axis = 0; axis < 3; ++axis)
-    for (int row = 0; row < 3; ++row) header += " " + exactNumber(grid.direction[size_t(row * 3 + axis)]);
-  header += "\nOffset = " + exactNumber(grid.origin.x) + " " + exactNumber(grid.origin.y) + " " + exactNumber(grid.origin.z);
-  header += "\nCenterOfRotation = 0 0 0\nElementSpacing = " + exactNumber(grid.spacing.x) + " " +
-            exactNumber(grid.spacing.y) + " " + exactNumber(grid.spacing.z);
+    for (int row = 0; row < 3; ++row) {
+      header += ' ';
+      header += exactNumber(grid.direction[size_t(row * 3 + axis)]);
+    }
+  header += "\nOffset = ";
+  header += joinNumbers({grid.origin.x, grid.origin.y, grid.origin.z}, " ");
+  header += "\nCenterOfRotation = 0 0 0\nElementSpacing = ";
+  header += joinNumbers({grid.spacing.x, grid.spacing.y, grid.spacing.z}, " ");
   header += "\nDimSize = " + std::to_string(grid.dims.x) + " " + std::to_string(grid.dims.y) + " " +
             std::to_string(grid.dims.z) + "\n";
   if (volume.channelCount() > 1) header += "ElementNumberOfChannels = " + std::to_string(volume.channelCount()) + "\n";

@@ -16,13 +16,23 @@ std::string exactNumber(double value) {
   return text;
 }
 
+std::string joinNumbers(std::initializer_list<double> values, const char* separator) {
+  // Appending (rather than "literal" + string) also avoids a GCC 12 -Wrestrict false positive.
+  std::string text;
+  for (double value : values) {
+    if (!text.empty()) text.append(separator);
+    text.append(exactNumber(value));
+  }
+  return text;
+}
+
 void writeNrrd(const Volume& volume, const std::filesystem::path& target, const std::filesystem::path& finalPath,
                bool compress) {
   const Grid& grid = volume.grid();
   const bool vector = volume.channelCount() > 1;
   std::string header = "NRRD0004\n# Complete NRRD file format specification at:\n"
                        "# http://teem.sourceforge.net/nrrd/format.html\ntype: float\n";
-  header += "dimension: " + std::to_string(vector ? 4 : 3) + "\n";
+  header.append("dimension: ").append(vector ? "4" : "3").append("\n");
   // Name the space when the reader knew it, so RAS/LPS data keeps its meaning.
   auto space = volume.metadata.find("space");
   std::string spaceName = space == volume.metadata.end() ? "" : space->second;
@@ -31,22 +41,25 @@ void writeNrrd(const Volume& volume, const std::filesystem::path& target, const 
   bool knownSpace = spaceName == "right-anterior-superior" || spaceName == "left-posterior-superior" ||
                     spaceName == "left-anterior-superior" || spaceName == "scanner-xyz" || spaceName == "3D-right-handed" ||
                     spaceName == "3D-left-handed";
-  header += knownSpace ? "space: " + spaceName + "\n" : std::string("space dimension: 3\n");
+  header += knownSpace ? std::string("space: ").append(spaceName).append("\n") : std::string("space dimension: 3\n");
   header += "sizes:";
-  if (vector) header += " " + std::to_string(volume.channelCount());
-  for (int axis = 0; axis < 3; ++axis) header += " " + std::to_string(grid.dims[axis]);
+  if (vector) header.append(" ").append(std::to_string(volume.channelCount()));
+  for (int axis = 0; axis < 3; ++axis) header.append(" ").append(std::to_string(grid.dims[axis]));
   header += "\nspace directions:";
   if (vector) header += " none";
   for (int axis = 0; axis < 3; ++axis) {
     header += " (";
-    for (int row = 0; row < 3; ++row)
-      header += (row ? "," : "") + exactNumber(grid.direction[size_t(row * 3 + axis)] * grid.spacing[axis]);
+    for (int row = 0; row < 3; ++row) {
+      if (row) header += ',';
+      header += exactNumber(grid.direction[size_t(row * 3 + axis)] * grid.spacing[axis]);
+    }
     header += ")";
   }
   header += "\nkinds:" + std::string(vector ? " vector" : "") + " domain domain domain\n";
   header += "endian: little\nencoding: " + std::string(compress ? "gzip" : "raw") + "\n";
-  header += "space origin: (" + exactNumber(grid.origin.x) + "," + exactNumber(grid.origin.y) + "," +
-            exactNumber(grid.origin.z) + ")\n";
+  header += "space origin: (";
+  header += joinNumbers({grid.origin.x, grid.origin.y, grid.origin.z}, ",");
+  header += ")\n";
   if (!grid.unit.empty())
     header += "space units: \"" + grid.unit + "\" \"" + grid.unit + "\" \"" + grid.unit + "\"\n";
   header += "\n";

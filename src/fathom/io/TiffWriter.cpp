@@ -30,9 +30,11 @@ void writeTiffStack(const Volume& volume, const std::filesystem::path& target, b
   description += "slices=" + std::to_string(grid.dims.z) + "\n";
   if (channels > 1) description += "hyperstack=true\nmode=grayscale\n";
   if (!unit.empty()) description += "unit=" + unit + "\n";
-  description += "spacing=" + exactNumber(grid.spacing.z) + "\nloop=false\n";
+  description += "spacing=";
+  description += exactNumber(grid.spacing.z);
+  description += "\nloop=false\n";
   if (std::isfinite(minimum) && std::isfinite(maximum))
-    description += "min=" + exactNumber(minimum) + "\nmax=" + exactNumber(maximum) + "\n";
+    description += "min=" + joinNumbers({minimum}, "") + "\nmax=" + joinNumbers({maximum}, "") + "\n";
 
   for (int64_t z = 0; z < grid.dims.z; ++z)
     for (int channel = 0; channel < channels; ++channel) {

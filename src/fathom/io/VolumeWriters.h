@@ -16,5 +16,7 @@ void writeTiffStack(const Volume& volume, const std::filesystem::path& target, b
 
 // "%.17g" for doubles: enough digits to read back the same value.
 std::string exactNumber(double value);
+// exactNumber of each value, separated by `separator`.
+std::string joinNumbers(std::initializer_list<double> values, const char* separator);
 
 }  // namespace fathom
