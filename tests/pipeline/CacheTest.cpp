@@ -233,7 +233,9 @@ TEST(Cancellation, StopsBetweenBricksAndTheNextRequestFinishes) {
 
 TEST(Session, StatsAreJson) {
   auto volume = noise({20, 20, 20});
-  Session session(volume, threeSteps(), {.mode = EvaluationMode::Hybrid, .expectedFraction = 1.0});
+  TransferFunction tf = threeSteps();
+  tf.groups = {{0, 1}};  // materialized; step 2 integrated
+  Session session(volume, tf, {.mode = EvaluationMode::Hybrid});
   evaluateAll(session);
   auto json = toJson(session.stats());
   EXPECT_EQ(json["mode"], "hybrid");
@@ -241,6 +243,8 @@ TEST(Session, StatsAreJson) {
   EXPECT_EQ(json["steps"][0]["op"], "median");
   EXPECT_EQ(json["steps"][0]["evaluation"], "materialized");
   EXPECT_EQ(json["steps"][0]["voxels_computed"], 8000);
+  EXPECT_EQ(json["steps"][2]["evaluation"], "cached");
+  EXPECT_EQ(json["steps"][2]["voxels_computed"], 8000);
   EXPECT_GT(json["steps"][2]["seconds"].get<double>(), 0.0);
   EXPECT_GT(json["bytes_held"].get<uint64_t>(), 0u);
 }

@@ -107,6 +107,7 @@ int runApply(const ApplyArgs& args) {
       for (int64_t z = 0; z < grid.dims.z; z += slab) {
         Box box{{0, 0, z}, {grid.dims.x, grid.dims.y, std::min(grid.dims.z, z + slab)}};
         evaluation->evaluate(box, target.subspan(size_t(z * sliceVoxels), size_t(box.voxelCount())), box);
+        evaluation->releaseBelow(box.upper.z);
         progress.update(double(box.upper.z) / double(grid.dims.z));
       }
     }

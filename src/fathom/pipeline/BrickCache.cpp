@@ -50,6 +50,12 @@ std::shared_ptr<BrickEntry> BrickCache::acquire(const BrickKey& key, const Box& 
   return entry;
 }
 
+void BrickCache::erase(const BrickKey& key) {
+  Shard& shard = shards_[(KeyHash{}(key) >> 7) % shardCount];
+  std::lock_guard lock(shard.mutex);
+  shard.entries.erase(key);
+}
+
 void BrickCache::setBudget(uint64_t bytes) {
   budget_.store(bytes);
   evictIfNeeded();

@@ -57,6 +57,9 @@ class BrickCache {
   // under the budget. `box` and `counters` are used only when creating.
   std::shared_ptr<BrickEntry> acquire(const BrickKey& key, const Box& box, const std::shared_ptr<StepCounters>& counters);
 
+  // Drops the cache's reference to `key` (a thread still using the entry keeps it alive).
+  void erase(const BrickKey& key);
+
   uint64_t budget() const { return budget_; }
   void setBudget(uint64_t bytes);
   // Bytes of all live entries (including ones evicted but still in use by a thread).

@@ -463,6 +463,22 @@ void Evaluation::evaluateIsolated(const Box& region, std::span<float> out, const
   applyMaps(finalMaps_, out);
 }
 
+void Evaluation::releaseBelow(int64_t z) const {
+  const int64_t size = engine_->brickSize();
+  const Index3 dims = grid().dims;
+  // Output rows >= z need stage s's rows >= z - (radii of the stages after s).
+  int64_t halo = 0;
+  for (size_t stage = stages_.size() - 1; stage >= 1; --stage) {
+    if (stage + 1 < stages_.size()) {
+      const int64_t limit = z - halo;
+      for (int64_t layer = 0; (layer + 1) * size <= limit; ++layer)
+        for (int64_t y = 0; y * size < dims.y; ++y)
+          for (int64_t x = 0; x * size < dims.x; ++x) engine_->cache().erase({stages_[stage].key, {x, y, layer}});
+    }
+    halo += stages_[stage].radius.z;
+  }
+}
+
 std::shared_ptr<const std::vector<float>> Evaluation::evaluateVolume() const {
   if (fullyMaterialized() && finalMaps_.empty() && materialized_) return materialized_;
   const Box bounds = grid().bounds();

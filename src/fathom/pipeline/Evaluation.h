@@ -72,6 +72,10 @@ class Evaluation : public std::enable_shared_from_this<Evaluation> {
   // computes bricks on demand through evaluate().
   std::shared_ptr<Field> field() const;
   bool fullyMaterialized() const { return stages_.size() == 1; }
+  // For streaming callers (fathom apply) that will never again ask for output below z = `z`:
+  // drops the cached bricks that only such requests would need, so the caches hold a few layers
+  // of bricks per step instead of the volume.
+  void releaseBelow(int64_t z) const;
 
  private:
   struct PointwiseStep {
