@@ -92,6 +92,24 @@ TEST(HistogramCommand, WritesEveryFormat) {
   EXPECT_EQ(test::runFathom("histogram '" + path.string() + "' -o '" + (path.parent_path() / "x.bmp").string() + "'", &out, &err), 2);
 }
 
+TEST(HistogramCommand, ThroughAChainOfSteps) {
+  auto path = writeBalls("histogram-steps");
+  auto target = path.parent_path() / "thresholded.json";
+  std::string out, err;
+  // intensity_map 0 -> 0, 300 -> 1 (constant outside) puts every value into [0, 1]: the
+  // histogram's range must follow the chain's output, not the source's (about -7 .. 214).
+  ASSERT_EQ(test::runFathom("histogram '" + path.string() + "' --step 'intensity_map:points=0:0;300:1' -o '" +
+                                target.string() + "'",
+                            &out, &err), 0)
+      << err;
+  std::ifstream stream(target);
+  nlohmann::json json = nlohmann::json::parse(stream);
+  EXPECT_GE(json["low"].get<double>(), -1e-6);
+  EXPECT_LE(json["high"].get<double>(), 1 + 1e-6);
+  EXPECT_GT(json["high"].get<double>(), 0.5);
+  EXPECT_EQ(test::runFathom("histogram '" + path.string() + "' --step 'nosuchop'", &out, &err), 2);
+}
+
 TEST(AutotfCommand, WritesAValidDocumentAroundTheIsovalues) {
   auto path = writeBalls("autotf");
   auto tf = path.parent_path() / "tf.json";

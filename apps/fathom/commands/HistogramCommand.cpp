@@ -1,5 +1,6 @@
-// fathom histogram IN: the intensity histogram of one channel, printed, plotted (PNG/SVG) or
-// written as numbers (CSV/JSON), with its most prominent peaks marked.
+// fathom histogram IN: the intensity histogram of one channel, or of the output of a chain of
+// steps (--step/--tf), printed, plotted (PNG/SVG) or written as numbers (CSV/JSON), with its most
+// prominent peaks marked.
 #include <cstdio>
 #include <iostream>
 
@@ -9,6 +10,7 @@
 #include "fathom/analysis/PeakFinding.h"
 #include "fathom/analysis/Smoothing.h"
 #include "fathom/core/Error.h"
+#include "fathom/pipeline/Session.h"
 
 namespace fathom::app {
 namespace {
@@ -20,17 +22,35 @@ struct HistogramArgs {
   double smooth = 2;
   int peaks = 5;
   int channel = 0;
+  std::vector<std::string> steps;
+  std::string transferFunction;
   std::string output;
   bool force = false;
 };
 
 int runHistogram(const HistogramArgs& args) {
-  Volume volume = readVolume(args.input.path, args.input.readOptions());
+  auto loaded = std::make_shared<const Volume>(readVolume(args.input.path, args.input.readOptions()));
+  const Volume& volume = *loaded;
   if (args.channel < 0 || args.channel >= volume.channelCount())
     throw ParameterError(args.input.path + ": --channel " + std::to_string(args.channel) +
                          " does not exist (the volume has " + std::to_string(volume.channelCount()) + ")");
   std::span<const float> values = volume.channel(args.channel);
-  Histogram histogram = computeHistogram(values, {.bins = args.bins, .integerValues = holdsWholeNumbers(values)});
+  // Through the chain when one is given: the histogram of the last step's output.
+  std::shared_ptr<const std::vector<float>> processed;
+  const bool chained = !args.steps.empty() || !args.transferFunction.empty();
+  if (chained) {
+    TransferFunction tf;
+    if (!args.transferFunction.empty()) tf = readTransferFunction(args.transferFunction);
+    for (const auto& text : args.steps) tf.steps.push_back(parseStepArgument(text));
+    SessionOptions options;
+    options.mode = EvaluationMode::Reconstruct;
+    options.expectedFraction = 1.0;
+    Session session(loaded, tf, options);
+    processed = session.evaluation(args.channel)->evaluateVolume();
+    values = *processed;
+  }
+  Histogram histogram =
+      computeHistogram(values, {.bins = args.bins, .integerValues = !chained && holdsWholeNumbers(values)});
   Histogram smooth = smoothed(histogram, args.smooth);
   // Peaks on the log scale when asked: there a tissue mode next to a huge background stands out.
   std::vector<Peak> peaks = findPeaks(args.log ? logScaled(smooth).counts : smooth.counts, 0.01);
@@ -38,6 +58,8 @@ int runHistogram(const HistogramArgs& args) {
 
   HistogramPlot plot;
   plot.title = std::filesystem::path(args.input.path).filename().string() + (volume.channelCount() > 1 ? ", channel " + std::to_string(args.channel) : "");
+  if (chained) plot.title += " after " + std::to_string(args.steps.size()) + " step(s)" +
+                             (args.transferFunction.empty() ? "" : " + " + args.transferFunction);
   plot.bars = histogram;
   plot.line = smooth;
   plot.logCounts = args.log;
@@ -73,6 +95,8 @@ void addHistogramCommand(CLI::App& app, Action& action) {
       ->check(CLI::NonNegativeNumber);
   command->add_option("--peaks", args->peaks, "mark at most this many peaks (default 5)")->check(CLI::NonNegativeNumber);
   command->add_option("--channel", args->channel, "channel (default 0)");
+  command->add_option("--step", args->steps, "a processing step before histogramming, e.g. gaussian:sigma=1.5 (repeatable)");
+  command->add_option("--tf", args->transferFunction, "transfer-function document whose steps run first");
   command->add_option("-o,--output", args->output, "write OUT.png, .svg, .csv or .json instead of printing");
   command->add_flag("--force", args->force, "replace an existing output file");
   command->callback([args, &action] { action = [args] { return runHistogram(*args); }; });
