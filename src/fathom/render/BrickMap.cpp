@@ -40,6 +40,8 @@ BrickMap::BrickMap(Field& field) : field_(field), brickSize_(field.brickSize()) 
   tiled_ = std::make_unique_for_overwrite<float[]>(size_t(voxels));
   const int64_t tileStride[3] = {tile * tile * tile, tile * tile * tile * tiles.x, tile * tile * tile * tiles.x * tiles.y};
   const int64_t withinStride[3] = {1, tile, tile * tile};
+  gradientState_ = std::make_unique<std::atomic<uint8_t>[]>(size_t(tiles.product()));
+  for (int64_t index = 0; index < tiles.product(); ++index) gradientState_[size_t(index)].store(kUnknown);
   for (int axis = 0; axis < 3; ++axis) {
     offsets_[axis].resize(size_t(dims[axis]));
     for (int64_t i = 0; i < dims[axis]; ++i)
@@ -142,6 +144,59 @@ bool BrickMap::learnComputed() {
     }
   });
   return all.load();
+}
+
+const float* BrickMap::gradients() {
+  std::call_once(gradientOnce_, [&] {
+    uint64_t values = 3 * uint64_t(tileCounts_.product()) * uint64_t(kTile * kTile * kTile);
+    checkAllocation(values * sizeof(float), "the renderer's gradient tiles");
+    gradient_ = std::make_unique_for_overwrite<float[]>(size_t(values));
+  });
+  return gradient_.get();
+}
+
+bool BrickMap::makeGradientTile(int64_t tx, int64_t ty, int64_t tz) {
+  std::atomic<uint8_t>& state = gradientState_[size_t(tileIndex(tx, ty, tz))];
+  uint8_t current = state.load(std::memory_order_acquire);
+  if (current != kUnknown) return current == kRanged;
+  const Index3 dims = field_.grid().dims;
+  Box box{{tx * kTile, ty * kTile, tz * kTile}, {(tx + 1) * kTile, (ty + 1) * kTile, (tz + 1) * kTile}};
+  box = box.intersected(field_.grid().bounds());
+  // The tile and its one-voxel neighborhood must be in computed bricks.
+  Index3 low, high;
+  for (int axis = 0; axis < 3; ++axis) {
+    low[axis] = std::max<int64_t>(box.lower[axis] - 1, 0) >> brickShift_;
+    high[axis] = std::min<int64_t>(box.upper[axis], dims[axis] - 1) >> brickShift_;
+  }
+  for (int64_t bz = low.z; bz <= high.z; ++bz)
+    for (int64_t by = low.y; by <= high.y; ++by)
+      for (int64_t bx = low.x; bx <= high.x; ++bx)
+        if (!ready(brickIndex(bx, by, bz))) return false;
+  uint8_t expected = kUnknown;
+  if (!state.compare_exchange_strong(expected, kClaimed, std::memory_order_acq_rel)) return expected == kRanged;
+  float* out = const_cast<float*>(gradients());
+  const float* values = tiled_.get();
+  const Grid& grid = field_.grid();
+  const float inverseTwoSpacing[3] = {float(0.5 / grid.spacing.x), float(0.5 / grid.spacing.y), float(0.5 / grid.spacing.z)};
+  const int64_t* ox = offsets_[0].data();
+  const int64_t* oy = offsets_[1].data();
+  const int64_t* oz = offsets_[2].data();
+  for (int64_t z = box.lower.z; z < box.upper.z; ++z) {
+    int64_t z0 = oz[std::max<int64_t>(z - 1, 0)], z1 = oz[std::min(z + 1, dims.z - 1)];
+    for (int64_t y = box.lower.y; y < box.upper.y; ++y) {
+      int64_t y0 = oy[std::max<int64_t>(y - 1, 0)], y1 = oy[std::min(y + 1, dims.y - 1)];
+      int64_t yz = oy[y] + oz[z];
+      for (int64_t x = box.lower.x; x < box.upper.x; ++x) {
+        int64_t x0 = ox[std::max<int64_t>(x - 1, 0)], x1 = ox[std::min(x + 1, dims.x - 1)];
+        float* g = out + 3 * (ox[x] + yz);
+        g[0] = (values[x1 + yz] - values[x0 + yz]) * inverseTwoSpacing[0];
+        g[1] = (values[ox[x] + y1 + oz[z]] - values[ox[x] + y0 + oz[z]]) * inverseTwoSpacing[1];
+        g[2] = (values[ox[x] + oy[y] + z1] - values[ox[x] + oy[y] + z0]) * inverseTwoSpacing[2];
+      }
+    }
+  }
+  state.store(kRanged, std::memory_order_release);
+  return true;
 }
 
 void BrickMap::clearTouched() {

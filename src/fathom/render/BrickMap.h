@@ -11,6 +11,7 @@
 #include <atomic>
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <vector>
 
 #include <vector>  // before Field.h, which uses std::vector without including it
@@ -64,6 +65,20 @@ class BrickMap {
   const float* tiled() const { return tiled_.get(); }
   const int64_t* offsets(int axis) const { return offsets_[axis].data(); }
 
+  // Per-voxel central differences (x, y, z interleaved, physical units, at 3 * the tiled offset),
+  // made per 8^3 tile when shading first needs it: a shaded sample then interpolates 8 stored
+  // gradients instead of six values (32 voxels). The trilinear interpolation of voxel central
+  // differences equals the central difference of the interpolated field away from the edges, so
+  // the pictures do not change. Only voxels with both neighbors inside the volume are meaningful.
+  bool gradientReady(int64_t tile) const {
+    return gradientState_[size_t(tile)].load(std::memory_order_acquire) == kRanged;
+  }
+  // Makes the tile's gradients when the bricks it reads are computed and no other thread is making
+  // them; returns whether they are readable (otherwise the caller differentiates directly, so this
+  // never forces computation nor waits).
+  bool makeGradientTile(int64_t tx, int64_t ty, int64_t tz);
+  const float* gradients();  // allocated on first use; pages of tiles never shaded stay untouched
+
   void markTouched(int64_t brick) {
     if (!touched_[size_t(brick)].load(std::memory_order_relaxed)) touched_[size_t(brick)].store(1, std::memory_order_relaxed);
   }
@@ -84,6 +99,9 @@ class BrickMap {
   Index3 tileCounts_;
   std::unique_ptr<float[]> tileMinimum_, tileMaximum_;
   std::vector<int64_t> offsets_[3];
+  std::unique_ptr<std::atomic<uint8_t>[]> gradientState_;
+  std::once_flag gradientOnce_;
+  std::unique_ptr<float[]> gradient_;
 };
 
 }  // namespace fathom

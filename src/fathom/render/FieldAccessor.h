@@ -96,7 +96,62 @@ class FieldAccessor {
     out[2] = (cell(1, 1, 2) - cell(1, 1, 0)) * inverseTwoSpacing[2];
   }
 
+  // The same gradient from the map's per-voxel gradient tiles (one interpolation of 8 stored
+  // gradients); falls back to gradient() at the volume's edges and where a tile cannot be made yet.
+  // require(p, 1) must have covered p.
+  void cachedGradient(float x, float y, float z, const float inverseTwoSpacing[3], float out[3]) {
+    int64_t ix = int64_t(x), iy = int64_t(y), iz = int64_t(z);
+    if (!(x >= 1.f && y >= 1.f && z >= 1.f && ix + 2 < dims_.x && iy + 2 < dims_.y && iz + 2 < dims_.z)) {
+      gradient(x, y, z, inverseTwoSpacing, out);
+      return;
+    }
+    if (!(x >= gradientLow_[0] && y >= gradientLow_[1] && z >= gradientLow_[2] && x < gradientHigh_[0] &&
+          y < gradientHigh_[1] && z < gradientHigh_[2]) &&
+        !requireGradientSlow(ix, iy, iz)) {
+      gradient(x, y, z, inverseTwoSpacing, out);
+      return;
+    }
+    float fx = x - float(ix), fy = y - float(iy), fz = z - float(iz);
+    int64_t x0 = offsets_[0][ix], x1 = offsets_[0][ix + 1];
+    int64_t y0 = offsets_[1][iy], y1 = offsets_[1][iy + 1];
+    int64_t z0 = offsets_[2][iz], z1 = offsets_[2][iz + 1];
+    const float* g000 = gradients_ + 3 * (x0 + y0 + z0);
+    const float* g100 = gradients_ + 3 * (x1 + y0 + z0);
+    const float* g010 = gradients_ + 3 * (x0 + y1 + z0);
+    const float* g110 = gradients_ + 3 * (x1 + y1 + z0);
+    const float* g001 = gradients_ + 3 * (x0 + y0 + z1);
+    const float* g101 = gradients_ + 3 * (x1 + y0 + z1);
+    const float* g011 = gradients_ + 3 * (x0 + y1 + z1);
+    const float* g111 = gradients_ + 3 * (x1 + y1 + z1);
+    for (int c = 0; c < 3; ++c) {
+      float c00 = g000[c] + (g100[c] - g000[c]) * fx;
+      float c10 = g010[c] + (g110[c] - g010[c]) * fx;
+      float c01 = g001[c] + (g101[c] - g001[c]) * fx;
+      float c11 = g011[c] + (g111[c] - g011[c]) * fx;
+      float c0 = c00 + (c10 - c00) * fy;
+      float c1 = c01 + (c11 - c01) * fy;
+      out[c] = c0 + (c1 - c0) * fz;
+    }
+  }
+
  private:
+  // Makes sure the gradient tiles holding the cell at (ix, iy, iz) are made; remembers the
+  // positions whose cell lies inside the tile of (ix, iy, iz).
+  bool requireGradientSlow(int64_t ix, int64_t iy, int64_t iz) {
+    constexpr int64_t tile = BrickMap::kTile;
+    for (int64_t tz = iz / tile; tz <= (iz + 1) / tile; ++tz)
+      for (int64_t ty = iy / tile; ty <= (iy + 1) / tile; ++ty)
+        for (int64_t tx = ix / tile; tx <= (ix + 1) / tile; ++tx)
+          if (!map_.gradientReady(map_.tileIndex(tx, ty, tz)) && !map_.makeGradientTile(tx, ty, tz)) return false;
+    if (!gradients_) gradients_ = map_.gradients();
+    const int64_t base[3] = {ix / tile * tile, iy / tile * tile, iz / tile * tile};
+    for (int axis = 0; axis < 3; ++axis) {
+      gradientLow_[axis] = float(base[axis]);
+      gradientHigh_[axis] = float(base[axis] + tile - 1);
+    }
+    return true;
+  }
+
   void requireSlow(float x, float y, float z, int margin) {
     int64_t lowX = base(x - float(margin), 0), lowY = base(y - float(margin), 1), lowZ = base(z - float(margin), 2);
     int64_t highX = std::min(base(x + float(margin), 0) + 1, dims_.x - 1);
@@ -135,6 +190,9 @@ class FieldAccessor {
   int64_t maxBase_[3];
   // Positions whose footprint (margin 0 or 1) lies in the brick made sure of last; empty at first.
   float fastLow_[2][3] = {{1, 1, 1}, {1, 1, 1}}, fastHigh_[2][3] = {{0, 0, 0}, {0, 0, 0}};
+  // Positions whose gradient cell lies in the gradient tile made sure of last; empty at first.
+  const float* gradients_ = nullptr;
+  float gradientLow_[3] = {1, 1, 1}, gradientHigh_[3] = {0, 0, 0};
 };
 
 }  // namespace fathom

@@ -230,7 +230,7 @@ class RayTracer {
 
   void gradientAt(int c, const float p[3], float g[3]) {
     accessors_[c]->require(p[0], p[1], p[2], 1);
-    accessors_[c]->gradient(p[0], p[1], p[2], frame_.inverseTwoSpacing, g);
+    accessors_[c]->cachedGradient(p[0], p[1], p[2], frame_.inverseTwoSpacing, g);
   }
 
   // The refined crossing of `iso` between parameters (ta, fa) and (tb, fb), values minus iso of
