@@ -98,7 +98,7 @@ struct FrameSetup {
   std::optional<float> gradientThreshold;
   float attenuation;
   bool skipping;
-  Index3 tileCounts;
+  Index3 tileCounts, brickCounts;
   int64_t brickSize;
   // Per visible channel:
   int channelCount = 0;
@@ -159,7 +159,10 @@ class RayTracer {
     }
     if (!(tNear < tFar)) return;
     ++counters_.rays;
-    for (int axis = 0; axis < 3; ++axis) origin_[axis] = float(origin[axis]), direction_[axis] = float(direction[axis]);
+    for (int axis = 0; axis < 3; ++axis) {
+      origin_[axis] = float(origin[axis]), direction_[axis] = float(direction[axis]);
+      inverseDirection_[axis] = direction_[axis] != 0 ? 1.0 / double(direction_[axis]) : 0.0;
+    }
     towardsEye_[0] = float(-ray.direction.x), towardsEye_[1] = float(-ray.direction.y), towardsEye_[2] = float(-ray.direction.z);
     tNear_ = tNear, tFar_ = tFar;
     offset_ = frame_.jitter ? jitterOf(px, py) : 0.f;
@@ -179,20 +182,23 @@ class RayTracer {
   // voxels; the ray's parameter at which it leaves the region, or -1 when p sits in the one-voxel
   // seam between tiles (those samples are never skipped).
   double regionExit(const float p[3], double t, int64_t tile[3]) const {
-    constexpr double size = double(BrickMap::kTile);
+    // Called at every tile a ray crosses (several per skipped sample): reciprocal directions and a
+    // mask instead of divisions and a modulo.
+    constexpr float size = float(BrickMap::kTile);
     double exit = tFar_;
+    const int64_t brickMask = frame_.brickSize - 1;
     for (int axis = 0; axis < 3; ++axis) {
       int64_t count = frame_.tileCounts[axis];
-      int64_t b = std::clamp<int64_t>(int64_t(std::floor(p[axis] / size)), 0, count - 1);
-      double low = b == 0 ? -1e30 : double(b) * size;
+      int64_t b = std::clamp<int64_t>(int64_t(std::floor(p[axis] * (1.f / size))), 0, count - 1);
+      float low = b == 0 ? -1e30f : float(b) * size;
       // Up to the next tile when the tile's range includes the next voxel layer (same brick),
       // otherwise up to its own last voxel: the seam after it reads the next brick.
-      bool seamAfter = (int64_t(b + 1) * BrickMap::kTile) % frame_.brickSize == 0;
-      double high = b == count - 1 ? 1e30 : double(b + 1) * size - (seamAfter ? 1 : 0);
+      bool seamAfter = (((b + 1) * BrickMap::kTile) & brickMask) == 0;
+      float high = b == count - 1 ? 1e30f : float(b + 1) * size - (seamAfter ? 1.f : 0.f);
       if (p[axis] > high || p[axis] < low) return -1;
       double d = direction_[axis];
-      if (d > 0) exit = std::min(exit, (high - origin_[axis]) / d);
-      if (d < 0) exit = std::min(exit, (low - origin_[axis]) / d);
+      if (d > 0) exit = std::min(exit, (double(high) - origin_[axis]) * inverseDirection_[axis]);
+      if (d < 0) exit = std::min(exit, (double(low) - origin_[axis]) * inverseDirection_[axis]);
       tile[axis] = b;
     }
     return std::max(exit, t);
@@ -200,10 +206,45 @@ class RayTracer {
 
   template <Mode mode>
   bool canSkip(const int64_t tile[3], const float* best) const {
+    return canSkipRanges<mode>(best, [&](int c, float& low, float& high) {
+      return frame_.maps[c]->tileRange(tile[0], tile[1], tile[2], low, high);
+    });
+  }
+
+  // The brick (the field's, 32^3 typically) around a skippable tile: the region whose samples read
+  // only its voxels, as regionExit's for tiles; -1 when p is outside it.
+  double brickRegionExit(const float p[3], double t, int64_t brick[3]) const {
+    const float size = float(frame_.brickSize);
+    double exit = tFar_;
+    for (int axis = 0; axis < 3; ++axis) {
+      int64_t count = frame_.brickCounts[axis];
+      int64_t b = std::clamp<int64_t>(int64_t(std::floor(p[axis] / size)), 0, count - 1);
+      float low = b == 0 ? -1e30f : float(b) * size;
+      float high = b == count - 1 ? 1e30f : float(b + 1) * size - 1.f;
+      if (p[axis] > high || p[axis] < low) return -1;
+      double d = direction_[axis];
+      if (d > 0) exit = std::min(exit, (double(high) - origin_[axis]) * inverseDirection_[axis]);
+      if (d < 0) exit = std::min(exit, (double(low) - origin_[axis]) * inverseDirection_[axis]);
+      brick[axis] = b;
+    }
+    return std::max(exit, t);
+  }
+
+  template <Mode mode>
+  bool canSkipBrick(const int64_t brick[3], const float* best) const {
+    return canSkipRanges<mode>(best, [&](int c, float& low, float& high) {
+      const BrickMap& map = *frame_.maps[c];
+      return map.range(map.brickIndex(brick[0], brick[1], brick[2]), low, high);
+    });
+  }
+
+  // Whether no sample whose voxels lie in the value ranges `rangeOf` gives can change the ray.
+  template <Mode mode, class RangeOf>
+  bool canSkipRanges(const float* best, RangeOf rangeOf) const {
     if constexpr (mode == Mode::Average || mode == Mode::AttenuatedMip || mode == Mode::Boundary) return false;
     for (int c = 0; c < frame_.channelCount; ++c) {
       float low, high;
-      if (!frame_.maps[c]->tileRange(tile[0], tile[1], tile[2], low, high)) return false;
+      if (!rangeOf(c, low, high)) return false;
       if constexpr (mode == Mode::Dvr) {
         if (frame_.tables[c]->anyOpacity(low, high)) return false;
       } else if constexpr (mode == Mode::Mip) {
@@ -287,6 +328,10 @@ class RayTracer {
         if (exit < 0) {
           exit = t;  // in a seam: look again at the next sample
         } else if (canSkip<mode>(tile, best)) {
+          // Whole empty bricks in one step: a ray crosses four times fewer regions there.
+          int64_t brick[3];
+          double brickExit = brickRegionExit(p, t, brick);
+          if (brickExit > exit && canSkipBrick<mode>(brick, best)) exit = brickExit;
           int64_t next = int64_t(std::floor(exit / step - offset_)) + 1;
           // An iso ray resumes at the last position inside the brick, so the crossing is
           // bracketed exactly as it would be without skipping.
@@ -406,6 +451,7 @@ class RayTracer {
   TileCounters& counters_;
   std::optional<FieldAccessor> accessors_[kMaxChannels];
   float origin_[3], direction_[3], towardsEye_[3];
+  double inverseDirection_[3];
   double tNear_ = 0, tFar_ = 0;
   float offset_ = 0;
   float previous_[kMaxChannels];
@@ -545,6 +591,7 @@ Image VolumeRenderer::render(const RenderSettings& settings, RenderStats* stats,
   (void)allComputed;
   if (frame.channelCount > 0) {
     frame.tileCounts = frame.maps[0]->tileCounts();
+    frame.brickCounts = frame.maps[0]->counts();
     frame.brickSize = frame.maps[0]->brickSize();
   } else {
     frame.skipping = false;
