@@ -19,7 +19,10 @@ option(FATHOM_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 
 # Designated initializers leave members at their defaults on purpose; GCC 12 reports false
 # maybe-uninitialized warnings inside nlohmann::json.
-add_compile_options(-Wall -Wextra -Wpedantic -Wno-unused-parameter -Wno-missing-field-initializers -Wno-maybe-uninitialized)
+add_compile_options(-Wall -Wextra -Wpedantic -Wno-unused-parameter -Wno-missing-field-initializers)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  add_compile_options(-Wno-maybe-uninitialized)
+endif()
 if(FATHOM_NATIVE)
   add_compile_options(-march=native)
 endif()

@@ -1,11 +1,13 @@
 // fathom info FILE [--json]: what the file holds and how its values are distributed.
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
 
 #include "commands/CommandLine.h"
 #include "commands/Commands.h"
+#include "fathom/analysis/DepthProfile.h"
 #include "fathom/core/Memory.h"
 #include "fathom/volume/Statistics.h"
 
@@ -15,7 +17,44 @@ namespace {
 struct InfoArgs {
   InputOptions input;
   bool json = false;
+  bool depthProfile = false;
+  int channel = 0;
 };
+
+nlohmann::json depthProfileJson(const std::vector<SliceStatistics>& profile) {
+  nlohmann::json slices = nlohmann::json::array();
+  for (const auto& slice : profile)
+    slices.push_back({{"z", slice.z}, {"mean", slice.mean}, {"p1", slice.p1}, {"p50", slice.p50}, {"p99", slice.p99}});
+  return slices;
+}
+
+// One line per z-slice with a bar proportional to the slice's 99th percentile, so a drift with
+// depth (photobleaching, attenuation) is visible at a glance.
+void printDepthProfile(const std::vector<SliceStatistics>& profile, int channel) {
+  double top = 0;
+  for (const auto& slice : profile) top = std::max(top, slice.p99);
+  std::printf("depth profile of channel %d (per z-slice; bar = p99)\n", channel);
+  std::printf("  %5s %12s %12s %12s %12s\n", "z", "mean", "p1", "median", "p99");
+  for (const auto& slice : profile) {
+    int bar = top > 0 ? int(slice.p99 / top * 30 + 0.5) : 0;
+    std::printf("  %5lld %12g %12g %12g %12g  %s\n", (long long)slice.z, slice.mean, slice.p1, slice.p50, slice.p99,
+                std::string(size_t(std::max(0, bar)), '#').c_str());
+  }
+  if (profile.size() >= 4) {
+    size_t quarter = profile.size() / 4;
+    double first = 0, last = 0;
+    for (size_t index = 0; index < quarter; ++index) {
+      first += profile[index].p99;
+      last += profile[profile.size() - 1 - index].p99;
+    }
+    if (first > 0)
+      std::printf("  last quarter / first quarter of the stack (p99): %.2f%s\n", last / first,
+                  last / first < 0.7 || last / first > 1.4
+                      ? " -- strong drift with depth: no single iso-value fits; try `isovalues --per-slab` "
+                        "and `render --mode boundary`"
+                      : "");
+  }
+}
 
 nlohmann::json statisticsJson(const Statistics& stats) {
   nlohmann::json quantiles = nlohmann::json::object();
@@ -63,6 +102,11 @@ int runInfo(const InfoArgs& args) {
   info["memory_bytes"] = volume.memoryBytes();
   info["stored_bytes"] = volume.storedBytes();
   info["metadata"] = volume.metadata;
+  std::vector<SliceStatistics> profile;
+  if (args.depthProfile) {
+    profile = depthProfile(volume, args.channel);
+    info["depth_profile"] = depthProfileJson(profile);
+  }
 
   if (args.json) {
     std::cout << info.dump(2) << "\n";
@@ -96,6 +140,7 @@ int runInfo(const InfoArgs& args) {
     }
   std::printf("memory      %s as float32 (%s as stored)\n", formatBytes(volume.memoryBytes()).c_str(),
               formatBytes(volume.storedBytes()).c_str());
+  if (args.depthProfile) printDepthProfile(profile, args.channel);
   return 0;
 }
 
@@ -106,6 +151,9 @@ void addInfoCommand(CLI::App& app, Action& action) {
   CLI::App* command = app.add_subcommand("info", "describe a volume: geometry, voxel type, value statistics");
   args->input.add(*command);
   command->add_flag("--json", args->json, "print one JSON object");
+  command->add_flag("--depth-profile", args->depthProfile,
+                    "per z-slice mean and percentiles: how intensity drifts with depth");
+  command->add_option("--channel", args->channel, "channel for --depth-profile (default 0)");
   command->callback([args, &action] { action = [args] { return runInfo(*args); }; });
 }
 

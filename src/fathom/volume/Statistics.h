@@ -9,8 +9,9 @@ struct Statistics {
   double min = 0, max = 0, mean = 0, std = 0;  // std: population standard deviation
   int64_t count = 0;
   int64_t nonFiniteCount = 0;  // NaN and infinities, excluded from everything else
-  // Quantiles at `levels` (e.g. 0.01, 0.5, 0.99), exact (nth_element on a copy for small volumes,
-  // a fine histogram for large ones: error below (max-min)/65536).
+  // Quantiles at `levels` (e.g. 0.01, 0.5, 0.99): the value of rank floor(level * (count-1)) in
+  // sorted order (numpy's method='lower'), read off a 65536-bin histogram, so within
+  // (max-min)/65535 of the exact value.
   std::vector<double> levels;
   std::vector<double> quantiles;
 };
