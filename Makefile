@@ -24,8 +24,11 @@ test: build
 demo: build
 	./scripts/demo.sh $(FATHOM) $(SAMPLE) demo-output
 
+# Benchmarks (not part of the tests): each compares with its peers in the same run and prints ratios.
 bench: build
-	./scripts/bench.sh $(BUILD)
+	$(BUILD)/bench/bench_engine
+	./scripts/bench-ops.sh
+	./scripts/bench-render.sh
 
 clean:
 	rm -rf $(BUILD) $(BUILD).configure.log
