@@ -104,8 +104,12 @@ AutoTransferFunction buildAutoTransferFunction(const ScaleIsovalues& scale, cons
     layer.center = bandMiddle;
     layer.high = bandHigh;
     layer.color = layerColor(index, count);
-    // Outer (lower-valued) surfaces stay translucent so the inner ones show through.
-    layer.opacity = count == 1 ? 0.8 : 0.2 + 0.7 * double(index) / double(count - 1);
+    // Outer (lower-valued) surfaces stay translucent so the innermost one shows through. Table
+    // opacity is per voxel and a detected band is several voxels thick, so even 0.2 per voxel
+    // makes an outer shell nearly opaque (the skin hid the skull of the CT heads); a veil of
+    // 0.06-0.14 keeps skin visible and the bone behind it.
+    bool innermost = index + 1 == count;
+    layer.opacity = innermost ? 0.9 : 0.06 + 0.08 * double(index) / double(std::max<size_t>(1, count - 2));
     result.coloring.layers.push_back(layer);
   }
   if (rangeHigh > result.points.back()[0]) result.points.push_back({rangeHigh, 1.0});
