@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-#include "fathom/ops/LinePass.h"
+#include "fathom/ops/CubeExtremum.h"
 
 namespace fathom {
 
@@ -19,16 +19,7 @@ const OperationInfo& Dilate::describe() {
 Dilate::Dilate(ParamSet params, const SourceInfo&) : size_(params.integer("size")) { params_ = std::move(params); }
 
 void Dilate::compute(const ConstBlock& input, const Block& output) const {
-  const int64_t taps = size_;
-  detail::separablePasses(input, output, radius(), [&](int) {
-    return [taps](const float* const* tapRows, float* out, int64_t width) {
-      for (int64_t i = 0; i < width; ++i) out[i] = tapRows[0][i];
-      for (int64_t d = 1; d < taps; ++d) {
-        const float* row = tapRows[d];
-        for (int64_t i = 0; i < width; ++i) out[i] = std::max(out[i], row[i]);
-      }
-    };
-  });
+  detail::cubeExtremum(input, output, radius(), size_, [](float a, float b) { return std::max(a, b); });
 }
 
 }  // namespace fathom
