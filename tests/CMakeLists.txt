@@ -16,6 +16,8 @@ foreach(area core io ops pipeline render analysis cli)
       FATHOM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
       FATHOM_BINARY="$<TARGET_FILE:fathom_app>")
     add_dependencies(fathom_tests_${area} fathom_app)
-    gtest_discover_tests(fathom_tests_${area} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+    # NO_PRETTY_VALUES: parameterized tests name themselves; the raw bytes of their parameters
+    # would otherwise be appended to every CTest name.
+    gtest_discover_tests(fathom_tests_${area} NO_PRETTY_VALUES DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
   endif()
 endforeach()
