@@ -42,6 +42,24 @@ BrickMap::BrickMap(Field& field) : field_(field), brickSize_(field.brickSize()) 
   const int64_t withinStride[3] = {1, tile, tile * tile};
   gradientState_ = std::make_unique<std::atomic<uint8_t>[]>(size_t(tiles.product()));
   for (int64_t index = 0; index < tiles.product(); ++index) gradientState_[size_t(index)].store(kUnknown);
+  for (Index3 below = counts_; below.x > 1 || below.y > 1 || below.z > 1;) {
+    Index3 counts{(below.x + 1) / 2, (below.y + 1) / 2, (below.z + 1) / 2};
+    Macro macro;
+    size_t cells = size_t(counts.product());
+    macro.pending = std::make_unique<std::atomic<int>[]>(cells);
+    macro.minimum = std::make_unique<float[]>(cells);
+    macro.maximum = std::make_unique<float[]>(cells);
+    for (int64_t cz = 0; cz < counts.z; ++cz)
+      for (int64_t cy = 0; cy < counts.y; ++cy)
+        for (int64_t cx = 0; cx < counts.x; ++cx) {
+          int64_t children = std::min<int64_t>(2, below.x - 2 * cx) * std::min<int64_t>(2, below.y - 2 * cy) *
+                             std::min<int64_t>(2, below.z - 2 * cz);
+          macro.pending[size_t((cz * counts.y + cy) * counts.x + cx)].store(int(children) + 1);  // + 1: reaches 0 only once ranged
+        }
+    macroCounts_.push_back(counts);
+    macros_.push_back(std::move(macro));
+    below = counts;
+  }
   for (int axis = 0; axis < 3; ++axis) {
     offsets_[axis].resize(size_t(dims[axis]));
     for (int64_t i = 0; i < dims[axis]; ++i)
@@ -128,6 +146,31 @@ void BrickMap::recordRange(int64_t bx, int64_t by, int64_t bz) {
   minimum_[size_t(brick)] = low;
   maximum_[size_t(brick)] = high;
   state_[size_t(brick)].store(kRanged, std::memory_order_release);
+  if (!macros_.empty()) childRanged(1, bx >> 1, by >> 1, bz >> 1);
+}
+
+void BrickMap::childRanged(int level, int64_t cx, int64_t cy, int64_t cz) {
+  Macro& macro = macros_[size_t(level - 1)];
+  Index3 counts = macroCounts_[size_t(level - 1)];
+  size_t cell = size_t((cz * counts.y + cy) * counts.x + cx);
+  // acq_rel: the last child (taking the count to 1) sees every other child's published range.
+  if (macro.pending[cell].fetch_sub(1, std::memory_order_acq_rel) != 2) return;
+  Index3 below = level == 1 ? counts_ : macroCounts_[size_t(level - 2)];
+  constexpr float infinity = std::numeric_limits<float>::infinity();
+  float low = infinity, high = -infinity;
+  for (int64_t z = 2 * cz; z < std::min(2 * cz + 2, below.z); ++z)
+    for (int64_t y = 2 * cy; y < std::min(2 * cy + 2, below.y); ++y)
+      for (int64_t x = 2 * cx; x < std::min(2 * cx + 2, below.x); ++x) {
+        size_t child = size_t((z * below.y + y) * below.x + x);
+        const float* minimum = level == 1 ? minimum_.get() : macros_[size_t(level - 2)].minimum.get();
+        const float* maximum = level == 1 ? maximum_.get() : macros_[size_t(level - 2)].maximum.get();
+        low = std::min(low, minimum[child]);
+        high = std::max(high, maximum[child]);
+      }
+  macro.minimum[cell] = low;
+  macro.maximum[cell] = high;
+  macro.pending[cell].store(0, std::memory_order_release);  // publishes the range
+  if (size_t(level) < macros_.size()) childRanged(level + 1, cx >> 1, cy >> 1, cz >> 1);
 }
 
 bool BrickMap::learnComputed() {

@@ -57,6 +57,21 @@ class BrickMap {
     maximum = tileMaximum_[size_t(tileIndex(tx, ty, tz))];
     return true;
   }
+  // Coarser cells above the bricks for skipping long empty runs in one step: a level-L cell
+  // (1 <= L <= macroLevels()) groups 2^L x 2^L x 2^L bricks; its range, the union of its bricks',
+  // becomes known once all of them are ranged (the thread that ranges the last one publishes it).
+  int macroLevels() const { return int(macroCounts_.size()); }
+  Index3 macroCounts(int level) const { return macroCounts_[size_t(level - 1)]; }
+  bool macroRange(int level, int64_t cx, int64_t cy, int64_t cz, float& minimum, float& maximum) const {
+    const Macro& macro = macros_[size_t(level - 1)];
+    Index3 counts = macroCounts_[size_t(level - 1)];
+    size_t cell = size_t((cz * counts.y + cy) * counts.x + cx);
+    if (macro.pending[cell].load(std::memory_order_acquire) != 0) return false;
+    minimum = macro.minimum[cell];
+    maximum = macro.maximum[cell];
+    return true;
+  }
+
   // Learns the ranges of every brick the field has already computed (in parallel); returns
   // whether all bricks are computed.
   bool learnComputed();
@@ -88,6 +103,13 @@ class BrickMap {
  private:
   static constexpr uint8_t kUnknown = 0, kClaimed = 1, kRanged = 2;
   void recordRange(int64_t bx, int64_t by, int64_t bz);  // and copies the brick into the tiles
+  // A child (a brick at level 1) of the level-`level` cell holding (cx, cy, cz) at that level's
+  // grid became ranged; ranges the cell when it was the last one, and so on upwards.
+  void childRanged(int level, int64_t cx, int64_t cy, int64_t cz);
+  struct Macro {
+    std::unique_ptr<std::atomic<int>[]> pending;  // 1 + children not ranged yet; 0: range readable
+    std::unique_ptr<float[]> minimum, maximum;
+  };
 
   Field& field_;
   int brickSize_, brickShift_;
@@ -102,6 +124,8 @@ class BrickMap {
   std::unique_ptr<std::atomic<uint8_t>[]> gradientState_;
   std::once_flag gradientOnce_;
   std::unique_ptr<float[]> gradient_;
+  std::vector<Index3> macroCounts_;
+  std::vector<Macro> macros_;
 };
 
 }  // namespace fathom

@@ -100,6 +100,8 @@ struct FrameSetup {
   bool skipping;
   Index3 tileCounts, brickCounts;
   int64_t brickSize;
+  int macroLevels = 0;
+  std::vector<Index3> macroCounts;  // per BrickMap macro level 1..macroLevels
   // Per visible channel:
   int channelCount = 0;
   BrickMap* maps[kMaxChannels];
@@ -211,13 +213,15 @@ class RayTracer {
     });
   }
 
-  // The brick (the field's, 32^3 typically) around a skippable tile: the region whose samples read
-  // only its voxels, as regionExit's for tiles; -1 when p is outside it.
-  double brickRegionExit(const float p[3], double t, int64_t brick[3]) const {
-    const float size = float(frame_.brickSize);
+  // The brick (the field's, 32^3 typically; level 0) or the BrickMap macro cell of 2^level bricks
+  // per axis around a skippable tile: the region whose samples read only its voxels, as
+  // regionExit's for tiles (seams inside a macro cell read only its bricks); -1 when p is outside it.
+  double cellRegionExit(const float p[3], double t, int level, int64_t cell[3]) const {
+    const float size = float(frame_.brickSize << level);
+    const Index3& counts = level == 0 ? frame_.brickCounts : frame_.macroCounts[size_t(level - 1)];
     double exit = tFar_;
     for (int axis = 0; axis < 3; ++axis) {
-      int64_t count = frame_.brickCounts[axis];
+      int64_t count = counts[axis];
       int64_t b = std::clamp<int64_t>(int64_t(std::floor(p[axis] / size)), 0, count - 1);
       float low = b == 0 ? -1e30f : float(b) * size;
       float high = b == count - 1 ? 1e30f : float(b + 1) * size - 1.f;
@@ -225,16 +229,17 @@ class RayTracer {
       double d = direction_[axis];
       if (d > 0) exit = std::min(exit, (double(high) - origin_[axis]) * inverseDirection_[axis]);
       if (d < 0) exit = std::min(exit, (double(low) - origin_[axis]) * inverseDirection_[axis]);
-      brick[axis] = b;
+      cell[axis] = b;
     }
     return std::max(exit, t);
   }
 
   template <Mode mode>
-  bool canSkipBrick(const int64_t brick[3], const float* best) const {
+  bool canSkipCell(int level, const int64_t cell[3], const float* best) const {
     return canSkipRanges<mode>(best, [&](int c, float& low, float& high) {
       const BrickMap& map = *frame_.maps[c];
-      return map.range(map.brickIndex(brick[0], brick[1], brick[2]), low, high);
+      if (level == 0) return map.range(map.brickIndex(cell[0], cell[1], cell[2]), low, high);
+      return map.macroRange(level, cell[0], cell[1], cell[2], low, high);
     });
   }
 
@@ -328,10 +333,14 @@ class RayTracer {
         if (exit < 0) {
           exit = t;  // in a seam: look again at the next sample
         } else if (canSkip<mode>(tile, best)) {
-          // Whole empty bricks in one step: a ray crosses four times fewer regions there.
-          int64_t brick[3];
-          double brickExit = brickRegionExit(p, t, brick);
-          if (brickExit > exit && canSkipBrick<mode>(brick, best)) exit = brickExit;
+          // Whole empty bricks, then whole empty macro cells (64^3, 128^3, ... voxels) in one step,
+          // seams between their bricks included: an empty ray crosses a handful of regions.
+          for (int level = 0; level <= frame_.macroLevels; ++level) {
+            int64_t cell[3];
+            double cellExit = cellRegionExit(p, t, level, cell);
+            if (cellExit < 0 || !canSkipCell<mode>(level, cell, best)) break;
+            exit = std::max(exit, cellExit);
+          }
           int64_t next = int64_t(std::floor(exit / step - offset_)) + 1;
           // An iso ray resumes at the last position inside the brick, so the crossing is
           // bracketed exactly as it would be without skipping.
@@ -593,6 +602,8 @@ Image VolumeRenderer::render(const RenderSettings& settings, RenderStats* stats,
     frame.tileCounts = frame.maps[0]->tileCounts();
     frame.brickCounts = frame.maps[0]->counts();
     frame.brickSize = frame.maps[0]->brickSize();
+    frame.macroLevels = frame.maps[0]->macroLevels();
+    for (int level = 1; level <= frame.macroLevels; ++level) frame.macroCounts.push_back(frame.maps[0]->macroCounts(level));
   } else {
     frame.skipping = false;
   }
