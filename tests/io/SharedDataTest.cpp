@@ -1,6 +1,6 @@
 // Every volume in ../shared/data read by readVolume, checked against numbers from independent
 // tools. The references were computed with /usr/bin/python3 (Debian 12: numpy 1.24, nibabel 5.0,
-// tifffile 2023.2.3, pydicom 2.3.1) by /tmp/io-ref/refs.py, whose method per format is:
+// tifffile 2023.2.3, pydicom 2.3.1) by tests/io/reference/make_references.py, whose method per format is:
 //   NIfTI: nibabel img.get_fdata(); spacing = column norms of img.affine
 //   TIFF: tifffile TiffFile.asarray() (ImageJ metadata from imagej_metadata, XResolution tag)
 //   NRRD headsq: numpy.fromfile of quarter.1..93 as '<i2'; MetaImage: numpy.fromfile of the .raw
