@@ -34,12 +34,14 @@ BrickMap::BrickMap(Field& field) : field_(field), brickSize_(field.brickSize()) 
   tileCounts_ = tiles;
   tileMinimum_ = std::make_unique<float[]>(size_t(tiles.product()));
   tileMaximum_ = std::make_unique<float[]>(size_t(tiles.product()));
-  uint64_t voxels = checkedProduct({uint64_t(tiles.x), uint64_t(tiles.y), uint64_t(tiles.z), uint64_t(tile * tile * tile)},
+  uint64_t voxels = checkedProduct({uint64_t(tiles.x), uint64_t(tiles.y), uint64_t(tiles.z), uint64_t(kTileValues)},
                                    "render copy");
   checkAllocation(voxels * sizeof(float), "the renderer's copy of the field");
   tiled_ = std::make_unique_for_overwrite<float[]>(size_t(voxels));
-  const int64_t tileStride[3] = {tile * tile * tile, tile * tile * tile * tiles.x, tile * tile * tile * tiles.x * tiles.y};
-  const int64_t withinStride[3] = {1, tile, tile * tile};
+  const int64_t tileStride[3] = {kTileValues, kTileValues * tiles.x, kTileValues * tiles.x * tiles.y};
+  const int64_t withinStride[3] = {1, kStored, kStored * kStored};
+  tileState_ = std::make_unique<std::atomic<uint8_t>[]>(size_t(tiles.product()));
+  for (int64_t index = 0; index < tiles.product(); ++index) tileState_[size_t(index)].store(kUnknown);
   gradientState_ = std::make_unique<std::atomic<uint8_t>[]>(size_t(tiles.product()));
   for (int64_t index = 0; index < tiles.product(); ++index) gradientState_[size_t(index)].store(kUnknown);
   for (Index3 below = counts_; below.x > 1 || below.y > 1 || below.z > 1;) {
@@ -62,8 +64,16 @@ BrickMap::BrickMap(Field& field) : field_(field), brickSize_(field.brickSize()) 
   }
   for (int axis = 0; axis < 3; ++axis) {
     offsets_[axis].resize(size_t(dims[axis]));
-    for (int64_t i = 0; i < dims[axis]; ++i)
-      offsets_[axis][size_t(i)] = (i / tile) * tileStride[axis] + (i % tile) * withinStride[axis];
+    slotStart_[axis].assign(size_t(dims[axis]) + 1, 0);
+    for (int64_t v = 0; v < dims[axis]; ++v) {
+      offsets_[axis][size_t(v)] = (v / tile) * tileStride[axis] + (v % tile) * withinStride[axis];
+      slots_[axis].push_back(offsets_[axis][size_t(v)]);
+      if (v % tile == 0 && v > 0) slots_[axis].push_back((v / tile - 1) * tileStride[axis] + tile * withinStride[axis]);
+      if (v == dims[axis] - 1)  // clamp to edge: the last voxel fills its tile's slots beyond the volume
+        for (int64_t slot = v % tile + 1; slot <= tile; ++slot)
+          slots_[axis].push_back((v / tile) * tileStride[axis] + slot * withinStride[axis]);
+      slotStart_[axis][size_t(v) + 1] = int64_t(slots_[axis].size());
+    }
   }
 }
 
@@ -100,53 +110,76 @@ void BrickMap::recordRange(int64_t bx, int64_t by, int64_t bz) {
   Box box = brickBox(bx, by, bz);
   const Grid& grid = field_.grid();
   const float* values = field_.values().data();
+  float* tiled = tiled_.get();
   constexpr float infinity = std::numeric_limits<float>::infinity();
-  Box tiles{{box.lower.x / kTile, box.lower.y / kTile, box.lower.z / kTile},
-            {(box.upper.x + kTile - 1) / kTile, (box.upper.y + kTile - 1) / kTile, (box.upper.z + kTile - 1) / kTile}};
-  for (int64_t tz = tiles.lower.z; tz < tiles.upper.z; ++tz)
-    for (int64_t ty = tiles.lower.y; ty < tiles.upper.y; ++ty)
-      for (int64_t tx = tiles.lower.x; tx < tiles.upper.x; ++tx)
-        tileMinimum_[size_t(tileIndex(tx, ty, tz))] = infinity, tileMaximum_[size_t(tileIndex(tx, ty, tz))] = -infinity;
+  float low = infinity, high = -infinity;
   for (int64_t z = box.lower.z; z < box.upper.z; ++z)
     for (int64_t y = box.lower.y; y < box.upper.y; ++y) {
       const float* row = values + grid.index(box.lower.x, y, z);
-      float* tiledRow = tiled_.get() + offsets_[1][size_t(y)] + offsets_[2][size_t(z)];
-      const int64_t* offsetX = offsets_[0].data() + box.lower.x;
-      for (int64_t x = 0; x < box.upper.x - box.lower.x; ++x) tiledRow[offsetX[x]] = row[x];
-      // A tile's range also covers the first voxel layer after it when that layer is in the same
-      // brick: samples up to the next tile then read only ranged voxels, so the seam that is
-      // never skipped is one voxel per brick, not per tile.
-      int64_t tileY[2] = {y / kTile, (y % kTile == 0 && y > box.lower.y) ? y / kTile - 1 : -1};
-      int64_t tileZ[2] = {z / kTile, (z % kTile == 0 && z > box.lower.z) ? z / kTile - 1 : -1};
-      for (int64_t x0 = box.lower.x; x0 < box.upper.x; x0 += kTile) {
-        float low = infinity, high = -infinity;
-        for (int64_t x = x0; x < std::min(x0 + kTile + 1, box.upper.x); ++x) {
-          float value = row[x - box.lower.x];
-          // NaN compares false both ways and would vanish from a range; let it mean "anything".
-          low = std::min(low, std::isnan(value) ? -infinity : value);
-          high = std::max(high, std::isnan(value) ? infinity : value);
+      for (int64_t x = box.lower.x; x < box.upper.x; ++x) {
+        float value = row[x - box.lower.x];
+        // NaN compares false both ways and would vanish from a range; let it mean "anything".
+        low = std::min(low, std::isnan(value) ? -infinity : value);
+        high = std::max(high, std::isnan(value) ? infinity : value);
+      }
+      for (int64_t zs = slotStart_[2][size_t(z)]; zs < slotStart_[2][size_t(z) + 1]; ++zs)
+        for (int64_t ys = slotStart_[1][size_t(y)]; ys < slotStart_[1][size_t(y) + 1]; ++ys) {
+          float* tiledRow = tiled + slots_[2][size_t(zs)] + slots_[1][size_t(ys)];
+          for (int64_t x = box.lower.x; x < box.upper.x; ++x)
+            for (int64_t xs = slotStart_[0][size_t(x)]; xs < slotStart_[0][size_t(x) + 1]; ++xs)
+              tiledRow[slots_[0][size_t(xs)]] = row[x - box.lower.x];
         }
-        for (int64_t ty : tileY)
-          for (int64_t tz : tileZ) {
-            if (ty < 0 || tz < 0) continue;
-            size_t tile = size_t(tileIndex(x0 / kTile, ty, tz));
-            tileMinimum_[tile] = std::min(tileMinimum_[tile], low);
-            tileMaximum_[tile] = std::max(tileMaximum_[tile], high);
-          }
-      }
     }
-  float low = infinity, high = -infinity;
-  for (int64_t tz = tiles.lower.z; tz < tiles.upper.z; ++tz)
-    for (int64_t ty = tiles.lower.y; ty < tiles.upper.y; ++ty)
-      for (int64_t tx = tiles.lower.x; tx < tiles.upper.x; ++tx) {
-        low = std::min(low, tileMinimum_[size_t(tileIndex(tx, ty, tz))]);
-        high = std::max(high, tileMaximum_[size_t(tileIndex(tx, ty, tz))]);
-      }
   int64_t brick = brickIndex(bx, by, bz);
   minimum_[size_t(brick)] = low;
   maximum_[size_t(brick)] = high;
   state_[size_t(brick)].store(kRanged, std::memory_order_release);
   if (!macros_.empty()) childRanged(1, bx >> 1, by >> 1, bz >> 1);
+}
+
+void BrickMap::ensureVoxels(Index3 lower, Index3 upper) {
+  const Index3 dims = field_.grid().dims;
+  for (int axis = 0; axis < 3; ++axis) {
+    lower[axis] = std::clamp<int64_t>(lower[axis], 0, dims[axis] - 1) >> brickShift_;
+    upper[axis] = std::clamp<int64_t>(upper[axis], 0, dims[axis] - 1) >> brickShift_;
+  }
+  for (int64_t bz = lower.z; bz <= upper.z; ++bz)
+    for (int64_t by = lower.y; by <= upper.y; ++by)
+      for (int64_t bx = lower.x; bx <= upper.x; ++bx)
+        if (!ready(brickIndex(bx, by, bz))) ensure(bx, by, bz);
+}
+
+bool BrickMap::readyVoxels(Index3 lower, Index3 upper) const {
+  const Index3 dims = field_.grid().dims;
+  for (int axis = 0; axis < 3; ++axis) {
+    lower[axis] = std::clamp<int64_t>(lower[axis], 0, dims[axis] - 1) >> brickShift_;
+    upper[axis] = std::clamp<int64_t>(upper[axis], 0, dims[axis] - 1) >> brickShift_;
+  }
+  for (int64_t bz = lower.z; bz <= upper.z; ++bz)
+    for (int64_t by = lower.y; by <= upper.y; ++by)
+      for (int64_t bx = lower.x; bx <= upper.x; ++bx)
+        if (!ready(brickIndex(bx, by, bz))) return false;
+  return true;
+}
+
+void BrickMap::prepareTileSlow(int64_t tx, int64_t ty, int64_t tz, float& minimum, float& maximum) {
+  ensureVoxels({tx * kTile, ty * kTile, tz * kTile}, {tx * kTile + kTile, ty * kTile + kTile, tz * kTile + kTile});
+  const float* values = tileValues(tileIndex(tx, ty, tz));
+  constexpr float infinity = std::numeric_limits<float>::infinity();
+  float low = infinity, high = -infinity;
+  for (int64_t index = 0; index < kTileValues; ++index) {
+    float value = values[index];
+    low = std::min(low, std::isnan(value) ? -infinity : value);
+    high = std::max(high, std::isnan(value) ? infinity : value);
+  }
+  minimum = low, maximum = high;
+  // One thread publishes; another one arriving meanwhile uses the range it computed itself.
+  std::atomic<uint8_t>& state = tileState_[size_t(tileIndex(tx, ty, tz))];
+  uint8_t expected = kUnknown;
+  if (!state.compare_exchange_strong(expected, kClaimed, std::memory_order_acq_rel)) return;
+  tileMinimum_[size_t(tileIndex(tx, ty, tz))] = low;
+  tileMaximum_[size_t(tileIndex(tx, ty, tz))] = high;
+  state.store(kRanged, std::memory_order_release);
 }
 
 void BrickMap::childRanged(int level, int64_t cx, int64_t cy, int64_t cz) {
@@ -191,48 +224,52 @@ bool BrickMap::learnComputed() {
 
 const float* BrickMap::gradients() {
   std::call_once(gradientOnce_, [&] {
-    uint64_t values = 3 * uint64_t(tileCounts_.product()) * uint64_t(kTile * kTile * kTile);
+    // + 1: a shaded sample loads each gradient as four floats.
+    uint64_t values = 3 * uint64_t(tileCounts_.product()) * uint64_t(kTileValues) + 1;
     checkAllocation(values * sizeof(float), "the renderer's gradient tiles");
     gradient_ = std::make_unique_for_overwrite<float[]>(size_t(values));
   });
   return gradient_.get();
 }
 
-bool BrickMap::makeGradientTile(int64_t tx, int64_t ty, int64_t tz) {
+bool BrickMap::makeGradientTile(int64_t tx, int64_t ty, int64_t tz, bool force) {
   std::atomic<uint8_t>& state = gradientState_[size_t(tileIndex(tx, ty, tz))];
+  // Forced callers read the tile next, so they wait for another thread making it (a few
+  // microseconds); the others differentiate directly meanwhile.
+  auto waitIfForced = [&] {
+    if (force)
+      while (state.load(std::memory_order_acquire) == kClaimed) std::this_thread::yield();
+    return state.load(std::memory_order_acquire) == kRanged;
+  };
   uint8_t current = state.load(std::memory_order_acquire);
-  if (current != kUnknown) return current == kRanged;
+  if (current != kUnknown) return waitIfForced();
   const Index3 dims = field_.grid().dims;
-  Box box{{tx * kTile, ty * kTile, tz * kTile}, {(tx + 1) * kTile, (ty + 1) * kTile, (tz + 1) * kTile}};
-  box = box.intersected(field_.grid().bounds());
-  // The tile and its one-voxel neighborhood must be in computed bricks.
-  Index3 low, high;
-  for (int axis = 0; axis < 3; ++axis) {
-    low[axis] = std::max<int64_t>(box.lower[axis] - 1, 0) >> brickShift_;
-    high[axis] = std::min<int64_t>(box.upper[axis], dims[axis] - 1) >> brickShift_;
-  }
-  for (int64_t bz = low.z; bz <= high.z; ++bz)
-    for (int64_t by = low.y; by <= high.y; ++by)
-      for (int64_t bx = low.x; bx <= high.x; ++bx)
-        if (!ready(brickIndex(bx, by, bz))) return false;
+  // The 9^3 stored voxels and their one-voxel neighborhood must be in computed bricks.
+  Index3 lower{tx * kTile - 1, ty * kTile - 1, tz * kTile - 1};
+  Index3 upper{tx * kTile + kTile + 1, ty * kTile + kTile + 1, tz * kTile + kTile + 1};
+  if (force) ensureVoxels(lower, upper);
+  else if (!readyVoxels(lower, upper)) return false;
   uint8_t expected = kUnknown;
-  if (!state.compare_exchange_strong(expected, kClaimed, std::memory_order_acq_rel)) return expected == kRanged;
-  float* out = const_cast<float*>(gradients());
+  if (!state.compare_exchange_strong(expected, kClaimed, std::memory_order_acq_rel)) return waitIfForced();
+  float* out = const_cast<float*>(tileGradients(tileIndex(tx, ty, tz)));
   const float* values = tiled_.get();
   const Grid& grid = field_.grid();
   const float inverseTwoSpacing[3] = {float(0.5 / grid.spacing.x), float(0.5 / grid.spacing.y), float(0.5 / grid.spacing.z)};
   const int64_t* ox = offsets_[0].data();
   const int64_t* oy = offsets_[1].data();
   const int64_t* oz = offsets_[2].data();
-  for (int64_t z = box.lower.z; z < box.upper.z; ++z) {
-    int64_t z0 = oz[std::max<int64_t>(z - 1, 0)], z1 = oz[std::min(z + 1, dims.z - 1)];
-    for (int64_t y = box.lower.y; y < box.upper.y; ++y) {
-      int64_t y0 = oy[std::max<int64_t>(y - 1, 0)], y1 = oy[std::min(y + 1, dims.y - 1)];
-      int64_t yz = oy[y] + oz[z];
-      for (int64_t x = box.lower.x; x < box.upper.x; ++x) {
-        int64_t x0 = ox[std::max<int64_t>(x - 1, 0)], x1 = ox[std::min(x + 1, dims.x - 1)];
-        float* g = out + 3 * (ox[x] + yz);
-        g[0] = (values[x1 + yz] - values[x0 + yz]) * inverseTwoSpacing[0];
+  auto clamped = [&](int64_t v, int axis) { return std::clamp<int64_t>(v, 0, dims[axis] - 1); };
+  for (int64_t lz = 0; lz < kStored; ++lz) {
+    int64_t z = clamped(tz * kTile + lz, 2);
+    int64_t z0 = oz[clamped(z - 1, 2)], z1 = oz[clamped(z + 1, 2)];
+    for (int64_t ly = 0; ly < kStored; ++ly) {
+      int64_t y = clamped(ty * kTile + ly, 1);
+      int64_t y0 = oy[clamped(y - 1, 1)], y1 = oy[clamped(y + 1, 1)];
+      for (int64_t lx = 0; lx < kStored; ++lx) {
+        int64_t x = clamped(tx * kTile + lx, 0);
+        int64_t x0 = ox[clamped(x - 1, 0)], x1 = ox[clamped(x + 1, 0)];
+        float* g = out + 3 * ((lz * kStored + ly) * kStored + lx);
+        g[0] = (values[x1 + oy[y] + oz[z]] - values[x0 + oy[y] + oz[z]]) * inverseTwoSpacing[0];
         g[1] = (values[ox[x] + y1 + oz[z]] - values[ox[x] + y0 + oz[z]]) * inverseTwoSpacing[1];
         g[2] = (values[ox[x] + oy[y] + z1] - values[ox[x] + oy[y] + z0]) * inverseTwoSpacing[2];
       }

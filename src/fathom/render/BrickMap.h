@@ -44,19 +44,31 @@ class BrickMap {
     maximum = maximum_[size_t(brick)];
     return true;
   }
-  // Value range of the 8^3 tile (tx, ty, tz), when its brick is computed: the finer grid that
-  // empty-space skipping uses. Where the next tile along an axis is in the same brick, the range
-  // includes that tile's first voxel layer (see VolumeRenderer's skip regions).
+  // The renderer samples tile by tile. A tile is 8^3 voxels, stored as 9^3: its own voxels plus
+  // the first voxel layer of the next tile along each axis (the volume's last voxel repeated at
+  // the far edges), so every sample whose position clamps into the tile reads only that tile's
+  // storage, at constant offsets from one base: no per-sample tables, no seams.
   static constexpr int64_t kTile = 8;
+  static constexpr int64_t kStored = kTile + 1;
+  static constexpr int64_t kTileValues = kStored * kStored * kStored;
   Index3 tileCounts() const { return tileCounts_; }
   int64_t tileIndex(int64_t tx, int64_t ty, int64_t tz) const { return (tz * tileCounts_.y + ty) * tileCounts_.x + tx; }
-  bool tileRange(int64_t tx, int64_t ty, int64_t tz, float& minimum, float& maximum) const {
+  // Makes the tile's 9^3 stored voxels readable, computing (Field::ensure) every brick they come
+  // from, marks its brick touched and returns their value range: what the ray caster calls on
+  // entering a tile, so the cheap case (tile already prepared) is an atomic load.
+  [[gnu::always_inline]] void prepareTile(int64_t tx, int64_t ty, int64_t tz, float& minimum, float& maximum) {
+    int64_t tile = tileIndex(tx, ty, tz);
     int shift = brickShift_ - 3;
-    if (!ready(brickIndex(tx >> shift, ty >> shift, tz >> shift))) return false;
-    minimum = tileMinimum_[size_t(tileIndex(tx, ty, tz))];
-    maximum = tileMaximum_[size_t(tileIndex(tx, ty, tz))];
-    return true;
+    markTouched(brickIndex(tx >> shift, ty >> shift, tz >> shift));
+    if (tileState_[size_t(tile)].load(std::memory_order_acquire) == kRanged) {
+      minimum = tileMinimum_[size_t(tile)];
+      maximum = tileMaximum_[size_t(tile)];
+      return;
+    }
+    prepareTileSlow(tx, ty, tz, minimum, maximum);
   }
+  // The tile's 9^3 values, x fastest (strides 1, 9, 81); valid once prepareTile returned.
+  const float* tileValues(int64_t tile) const { return tiled_.get() + tile * kTileValues; }
   // Coarser cells above the bricks for skipping long empty runs in one step: a level-L cell
   // (1 <= L <= macroLevels()) groups 2^L x 2^L x 2^L bricks; its range, the union of its bricks',
   // becomes known once all of them are ranged (the thread that ranges the last one publishes it).
@@ -76,22 +88,25 @@ class BrickMap {
   // whether all bricks are computed.
   bool learnComputed();
 
-  // The tiled copy: voxel (x, y, z) is tiled()[offset(0, x) + offset(1, y) + offset(2, z)].
+  // The tiled copy: voxel (x, y, z) is tiled()[offset(0, x) + offset(1, y) + offset(2, z)] (its
+  // slot in its own tile).
   const float* tiled() const { return tiled_.get(); }
   const int64_t* offsets(int axis) const { return offsets_[axis].data(); }
 
-  // Per-voxel central differences (x, y, z interleaved, physical units, at 3 * the tiled offset),
-  // made per 8^3 tile when shading first needs it: a shaded sample then interpolates 8 stored
-  // gradients instead of six values (32 voxels). The trilinear interpolation of voxel central
-  // differences equals the central difference of the interpolated field away from the edges, so
-  // the pictures do not change. Only voxels with both neighbors inside the volume are meaningful.
+  // Per-voxel central differences (x, y, z interleaved, physical units, at 3 * the tiled offset,
+  // 9^3 per tile like the values), made per tile when shading first needs it: a shaded sample then
+  // interpolates 8 stored gradients instead of six values (32 voxels). Differences are taken with
+  // clamp to edge, and the trilinear interpolation of such voxel differences equals the central
+  // difference of the interpolated field (one voxel either side, clamped) everywhere inside the
+  // volume, so pictures do not change.
   bool gradientReady(int64_t tile) const {
     return gradientState_[size_t(tile)].load(std::memory_order_acquire) == kRanged;
   }
-  // Makes the tile's gradients when the bricks it reads are computed and no other thread is making
-  // them; returns whether they are readable (otherwise the caller differentiates directly, so this
-  // never forces computation nor waits).
-  bool makeGradientTile(int64_t tx, int64_t ty, int64_t tz);
+  // Makes the tile's gradients when the bricks it reads are computed (with `force`, computing
+  // them first) and no other thread is making them; returns whether they are readable. Without
+  // `force` it never computes nor waits: the caller then differentiates directly.
+  bool makeGradientTile(int64_t tx, int64_t ty, int64_t tz, bool force = false);
+  const float* tileGradients(int64_t tile) { return gradients() + 3 * tile * kTileValues; }
   const float* gradients();  // allocated on first use; pages of tiles never shaded stay untouched
 
   void markTouched(int64_t brick) {
@@ -103,6 +118,10 @@ class BrickMap {
  private:
   static constexpr uint8_t kUnknown = 0, kClaimed = 1, kRanged = 2;
   void recordRange(int64_t bx, int64_t by, int64_t bz);  // and copies the brick into the tiles
+  void prepareTileSlow(int64_t tx, int64_t ty, int64_t tz, float& minimum, float& maximum);
+  // Computes the bricks holding voxels lower..upper (inclusive, clamped to the volume).
+  void ensureVoxels(Index3 lower, Index3 upper);
+  bool readyVoxels(Index3 lower, Index3 upper) const;
   // A child (a brick at level 1) of the level-`level` cell holding (cx, cy, cz) at that level's
   // grid became ranged; ranges the cell when it was the last one, and so on upwards.
   void childRanged(int level, int64_t cx, int64_t cy, int64_t cz);
@@ -119,8 +138,13 @@ class BrickMap {
   std::unique_ptr<float[]> minimum_, maximum_;
   std::unique_ptr<float[]> tiled_;
   Index3 tileCounts_;
+  std::unique_ptr<std::atomic<uint8_t>[]> tileState_;
   std::unique_ptr<float[]> tileMinimum_, tileMaximum_;
   std::vector<int64_t> offsets_[3];
+  // Per axis and coordinate, the offsets of every slot holding that voxel (its own, the previous
+  // tile's extra layer, the repeats beyond the edge): slots_[axis][slotStart_[axis][v] ..
+  // slotStart_[axis][v + 1]).
+  std::vector<int64_t> slots_[3], slotStart_[3];
   std::unique_ptr<std::atomic<uint8_t>[]> gradientState_;
   std::once_flag gradientOnce_;
   std::unique_ptr<float[]> gradient_;

@@ -2,6 +2,7 @@
 // The coloring step as a lookup table: 4096 entries of color and opacity over an intensity range
 // (the coloring's range, or the field's). Opacity is stored per reference distance (the smallest
 // voxel spacing); corrected() turns it into opacity per sample for another sample distance.
+#include <algorithm>
 #include <span>
 #include <vector>
 
@@ -26,7 +27,7 @@ class ColorTable {
   // Nearest entry for an intensity, clamped at the ends; written to compile branch-free.
   int indexOf(float value) const {
     float position = value * scale_ + offset_;
-    position = position < 0.f ? 0.f : (position > float(kSize - 1) ? float(kSize - 1) : position);
+    position = std::min(std::max(position, 0.f), float(kSize - 1));  // minss/maxss: no branches
     return int(position + 0.5f);
   }
   const Entry& lookup(float value) const { return entries_[size_t(indexOf(value))]; }

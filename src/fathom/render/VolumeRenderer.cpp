@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <mutex>
 #include <string>
@@ -92,6 +93,7 @@ struct FrameSetup {
   float boxLow[3], boxHigh[3];
   std::vector<std::array<double, 4>> clipPlanes;
   float inverseTwoSpacing[3];
+  float maxPosition[3];  // dims - 1: positions beyond clamp to the edge voxels
   bool jitter;
   float background[4];
   std::vector<float> isoValues;
@@ -180,37 +182,35 @@ class RayTracer {
   }
 
  private:
-  // The tile (8^3 voxels) region around position p that samples inside read only that tile's
-  // voxels; the ray's parameter at which it leaves the region, or -1 when p sits in the one-voxel
-  // seam between tiles (those samples are never skipped).
-  double regionExit(const float p[3], double t, int64_t tile[3]) const {
-    // Called at every tile a ray crosses (several per skipped sample): reciprocal directions and a
-    // mask instead of divisions and a modulo.
-    constexpr float size = float(BrickMap::kTile);
-    double exit = tFar_;
-    const int64_t brickMask = frame_.brickSize - 1;
-    for (int axis = 0; axis < 3; ++axis) {
-      int64_t count = frame_.tileCounts[axis];
-      int64_t b = std::clamp<int64_t>(int64_t(std::floor(p[axis] * (1.f / size))), 0, count - 1);
-      float low = b == 0 ? -1e30f : float(b) * size;
-      // Up to the next tile when the tile's range includes the next voxel layer (same brick),
-      // otherwise up to its own last voxel: the seam after it reads the next brick.
-      bool seamAfter = (((b + 1) * BrickMap::kTile) & brickMask) == 0;
-      float high = b == count - 1 ? 1e30f : float(b + 1) * size - (seamAfter ? 1.f : 0.f);
-      if (p[axis] > high || p[axis] < low) return -1;
-      double d = direction_[axis];
-      if (d > 0) exit = std::min(exit, (double(high) - origin_[axis]) * inverseDirection_[axis]);
-      if (d < 0) exit = std::min(exit, (double(low) - origin_[axis]) * inverseDirection_[axis]);
-      tile[axis] = b;
-    }
-    return std::max(exit, t);
+  // The tile (8^3 voxels) a ray is in, walked tile by tile (a 3D DDA): samples up to `exit` clamp
+  // into the tile and read only its 9^3 stored voxels (BrickMap).
+  struct TileWalk {
+    int64_t tile[3];
+    double next[3];  // the ray's parameter at the tile's far face per axis; infinity: no tile beyond
+    double exit() const { return std::min({next[0], next[1], next[2]}); }
+  };
+
+  double faceAfter(int axis, int64_t b) const {
+    constexpr double size = double(BrickMap::kTile);
+    double d = direction_[axis];
+    if (d > 0 && b < frame_.tileCounts[axis] - 1) return (double(b + 1) * size - origin_[axis]) * inverseDirection_[axis];
+    if (d < 0 && b > 0) return (double(b) * size - origin_[axis]) * inverseDirection_[axis];
+    return std::numeric_limits<double>::infinity();
   }
 
-  template <Mode mode>
-  bool canSkip(const int64_t tile[3], const float* best) const {
-    return canSkipRanges<mode>(best, [&](int c, float& low, float& high) {
-      return frame_.maps[c]->tileRange(tile[0], tile[1], tile[2], low, high);
-    });
+  void startWalk(TileWalk& walk, const float p[3]) const {
+    constexpr float size = float(BrickMap::kTile);
+    for (int axis = 0; axis < 3; ++axis) {
+      walk.tile[axis] = std::clamp<int64_t>(int64_t(std::floor(p[axis] * (1.f / size))), 0, frame_.tileCounts[axis] - 1);
+      walk.next[axis] = faceAfter(axis, walk.tile[axis]);
+    }
+  }
+
+  // Into the next tile: through the nearest face (exit() is finite).
+  void stepWalk(TileWalk& walk) const {
+    int axis = walk.next[0] <= walk.next[1] ? (walk.next[0] <= walk.next[2] ? 0 : 2) : (walk.next[1] <= walk.next[2] ? 1 : 2);
+    walk.tile[axis] += direction_[axis] > 0 ? 1 : -1;
+    walk.next[axis] = faceAfter(axis, walk.tile[axis]);
   }
 
   // The brick (the field's, 32^3 typically; level 0) or the BrickMap macro cell of 2^level bricks
@@ -218,11 +218,12 @@ class RayTracer {
   // regionExit's for tiles (seams inside a macro cell read only its bricks); -1 when p is outside it.
   double cellRegionExit(const float p[3], double t, int level, int64_t cell[3]) const {
     const float size = float(frame_.brickSize << level);
+    const float inverseSize = 1.f / size;  // a power of two: exact
     const Index3& counts = level == 0 ? frame_.brickCounts : frame_.macroCounts[size_t(level - 1)];
     double exit = tFar_;
     for (int axis = 0; axis < 3; ++axis) {
       int64_t count = counts[axis];
-      int64_t b = std::clamp<int64_t>(int64_t(std::floor(p[axis] / size)), 0, count - 1);
+      int64_t b = std::clamp<int64_t>(int64_t(std::floor(p[axis] * inverseSize)), 0, count - 1);
       float low = b == 0 ? -1e30f : float(b) * size;
       float high = b == count - 1 ? 1e30f : float(b + 1) * size - 1.f;
       if (p[axis] > high || p[axis] < low) return -1;
@@ -267,6 +268,58 @@ class RayTracer {
       }
     }
     return true;
+  }
+
+  // A sample inside the current tile: p clamped to the volume, relative to the tile's first voxel.
+  struct TilePoint {
+    int64_t base;  // index into the tile's 9^3 storage of the cell's lower corner
+    float fx, fy, fz;
+  };
+  TilePoint locate(const float p[3]) const {
+    TilePoint point;
+    int64_t index[3];
+    float fraction[3];
+    for (int axis = 0; axis < 3; ++axis) {
+      float local = std::clamp(p[axis], 0.f, frame_.maxPosition[axis]) - tileOrigin_[axis];
+      // A sample a rounding error outside the tile stays in its cell (weights off by ~1e-6).
+      index[axis] = std::clamp<int64_t>(int64_t(local), 0, BrickMap::kTile - 1);
+      fraction[axis] = local - float(index[axis]);
+    }
+    point.base = index[0] + BrickMap::kStored * (index[1] + BrickMap::kStored * index[2]);
+    point.fx = fraction[0], point.fy = fraction[1], point.fz = fraction[2];
+    return point;
+  }
+
+  static float tileSample(const float* values, const TilePoint& at) {
+    constexpr int64_t sy = BrickMap::kStored, sz = BrickMap::kStored * BrickMap::kStored;
+    const float* v = values + at.base;
+    float c00 = v[0] + (v[1] - v[0]) * at.fx;
+    float c10 = v[sy] + (v[sy + 1] - v[sy]) * at.fx;
+    float c01 = v[sz] + (v[sz + 1] - v[sz]) * at.fx;
+    float c11 = v[sy + sz] + (v[sy + sz + 1] - v[sy + sz]) * at.fx;
+    float c0 = c00 + (c10 - c00) * at.fy;
+    float c1 = c01 + (c11 - c01) * at.fy;
+    return c0 + (c1 - c0) * at.fz;
+  }
+
+  // Trilinear interpolation of the 8 stored gradients, each loaded as four floats (the fourth is
+  // the next gradient's x, ignored; the allocation has one float to spare).
+  static void tileGradient(const float* gradients, const TilePoint& at, float out[3]) {
+    typedef float Vec4 __attribute__((vector_size(16)));
+    constexpr int64_t sy = 3 * BrickMap::kStored, sz = 3 * BrickMap::kStored * BrickMap::kStored;
+    const float* g = gradients + 3 * at.base;
+    auto load = [](const float* from) {
+      Vec4 value;
+      std::memcpy(&value, from, sizeof value);
+      return value;
+    };
+    Vec4 g000 = load(g), g100 = load(g + 3), g010 = load(g + sy), g110 = load(g + sy + 3);
+    Vec4 g001 = load(g + sz), g101 = load(g + sz + 3), g011 = load(g + sy + sz), g111 = load(g + sy + sz + 3);
+    Vec4 c00 = g000 + (g100 - g000) * at.fx, c10 = g010 + (g110 - g010) * at.fx;
+    Vec4 c01 = g001 + (g101 - g001) * at.fx, c11 = g011 + (g111 - g011) * at.fx;
+    Vec4 c0 = c00 + (c10 - c00) * at.fy, c1 = c01 + (c11 - c01) * at.fy;
+    Vec4 value = c0 + (c1 - c0) * at.fz;
+    out[0] = value[0], out[1] = value[1], out[2] = value[2];
   }
 
   float sampleAt(int c, const float p[3], int margin) {
@@ -317,110 +370,149 @@ class RayTracer {
     float isoHitT = std::numeric_limits<float>::infinity();
     int isoChannel = -1;
     float isoValue = 0;
-    double exit = -std::numeric_limits<double>::infinity();
+    constexpr bool needsGradient = mode == Mode::Dvr || mode == Mode::Boundary;
+    const float* values[kMaxChannels];
+    const float* gradients[kMaxChannels];
 
     int64_t k = int64_t(std::ceil(tNear_ / step - offset_));
     const float tLast = float(tFar_);
-    for (;; ++k) {
+    // Tile by tile: find the tile, skip it (and the empty bricks and macro cells around it) or
+    // take all its samples with the tile's constant-offset sampler.
+    TileWalk walk;
+    {
+      float t = (float(k) + offset_) * step;
+      float p[3] = {origin_[0] + direction_[0] * t, origin_[1] + direction_[1] * t, origin_[2] + direction_[2] * t};
+      startWalk(walk, p);
+    }
+    for (;;) {
       // Positions from the sample's number alone (not accumulated), so skipping a brick leaves
       // every later sample exactly where it would have been.
       float t = (float(k) + offset_) * step;
       if (t > tLast) break;
+      double exit = walk.exit();
+      if (exit <= double(t)) {  // the ray only grazes this tile between two samples
+        stepWalk(walk);
+        continue;
+      }
       float p[3] = {origin_[0] + direction_[0] * t, origin_[1] + direction_[1] * t, origin_[2] + direction_[2] * t};
-      if (frame_.skipping && t >= exit) {
-        int64_t tile[3];
-        exit = regionExit(p, t, tile);
-        if (exit < 0) {
-          exit = t;  // in a seam: look again at the next sample
-        } else if (canSkip<mode>(tile, best)) {
-          // Whole empty bricks, then whole empty macro cells (64^3, 128^3, ... voxels) in one step,
-          // seams between their bricks included: an empty ray crosses a handful of regions.
-          for (int level = 0; level <= frame_.macroLevels; ++level) {
-            int64_t cell[3];
-            double cellExit = cellRegionExit(p, t, level, cell);
-            if (cellExit < 0 || !canSkipCell<mode>(level, cell, best)) break;
-            exit = std::max(exit, cellExit);
-          }
-          int64_t next = int64_t(std::floor(exit / step - offset_)) + 1;
-          // An iso ray resumes at the last position inside the brick, so the crossing is
-          // bracketed exactly as it would be without skipping.
-          if constexpr (mode == Mode::Iso) next -= 1;
-          if (next > k) {
-            counters_.skipped += next - k;
-            k = next - 1;
-            continue;
-          }
+      const int64_t* tile = walk.tile;
+      float low[kMaxChannels], high[kMaxChannels];
+      for (int c = 0; c < channels; ++c) frame_.maps[c]->prepareTile(tile[0], tile[1], tile[2], low[c], high[c]);
+      if (frame_.skipping && canSkipRanges<mode>(best, [&](int c, float& l, float& h) {
+            l = low[c], h = high[c];
+            return true;
+          })) {
+        // Whole empty bricks, then whole empty macro cells (64^3, 128^3, ... voxels) in one step,
+        // seams between their bricks included: an empty ray crosses a handful of regions.
+        double skipTo = exit;
+        for (int level = 0; level <= frame_.macroLevels; ++level) {
+          int64_t cell[3];
+          double cellExit = cellRegionExit(p, t, level, cell);
+          if (cellExit < 0 || !canSkipCell<mode>(level, cell, best)) break;
+          skipTo = std::max(skipTo, cellExit);
+        }
+        if (skipTo > tFar_) break;
+        int64_t next = int64_t(std::floor(skipTo / step - offset_)) + 1;
+        // An iso ray resumes at the last position inside the skipped region, so the crossing is
+        // bracketed exactly as it would be without skipping.
+        if constexpr (mode == Mode::Iso) next -= 1;
+        if (next > k) {
+          counters_.skipped += next - k;
+          k = next;
+          t = (float(k) + offset_) * step;
+          p[0] = origin_[0] + direction_[0] * t, p[1] = origin_[1] + direction_[1] * t, p[2] = origin_[2] + direction_[2] * t;
+          startWalk(walk, p);
+          continue;
         }
       }
-      ++count;
-      if constexpr (mode == Mode::Dvr || mode == Mode::Boundary) {
-        float sampleColor[3] = {0, 0, 0}, sampleAlpha = 0, transmittance = 1, weight = 0;
-        for (int c = 0; c < channels; ++c) {
-          float value = sampleAt(c, p, 0);
-          const ColorTable::Entry& entry = frame_.tables[c]->lookup(value);
-          float a;
-          float g[3];
-          bool haveGradient = false;
-          if constexpr (mode == Mode::Dvr) {
-            a = entry.a;
-            if (a <= 0.f) continue;
-          } else {
-            gradientAt(c, p, g);
-            haveGradient = true;
-            float magnitude = std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
-            if (frame_.gradientThreshold && magnitude < *frame_.gradientThreshold) continue;
-            float base = std::min(magnitude * frame_.boundaryScale[c], 1.f) * frame_.opacityScale[c];
-            base = std::min(base, 1.f);
-            a = frame_.correctedOpacity[size_t(base * float(FrameSetup::kOpacitySteps - 1) + 0.5f)];
-            if (a <= 0.f) continue;
-          }
-          float rgb[3] = {entry.r, entry.g, entry.b};
-          if (frame_.lighting[c].enabled) {
-            if (!haveGradient) gradientAt(c, p, g);
-            shade(rgb, g, towardsEye_, frame_.lighting[c]);
-          }
-          transmittance *= 1 - a;
-          weight += a;
-          for (int i = 0; i < 3; ++i) sampleColor[i] += a * rgb[i];
+      int64_t tileIndex = frame_.maps[0]->tileIndex(tile[0], tile[1], tile[2]);
+      for (int axis = 0; axis < 3; ++axis) tileOrigin_[axis] = float(tile[axis] * BrickMap::kTile);
+      for (int c = 0; c < channels; ++c) {
+        values[c] = frame_.maps[c]->tileValues(tileIndex);
+        if (needsGradient && (mode == Mode::Boundary || frame_.lighting[c].enabled)) {
+          frame_.maps[c]->makeGradientTile(tile[0], tile[1], tile[2], true);
+          gradients[c] = frame_.maps[c]->tileGradients(tileIndex);
         }
-        if (weight <= 0) continue;
-        sampleAlpha = 1 - transmittance;
-        float scale = (1 - alpha) * sampleAlpha / weight;
-        for (int i = 0; i < 3; ++i) color[i] += scale * sampleColor[i];
-        alpha += (1 - alpha) * sampleAlpha;
-        if (alpha >= kOpaque) break;
-      } else if constexpr (mode == Mode::Mip || mode == Mode::Minip) {
-        for (int c = 0; c < channels; ++c) {
-          float value = sampleAt(c, p, 0);
-          best[c] = mode == Mode::Mip ? std::max(best[c], value) : std::min(best[c], value);
-        }
-      } else if constexpr (mode == Mode::Average) {
-        for (int c = 0; c < channels; ++c) sum[c] += sampleAt(c, p, 0);
-      } else if constexpr (mode == Mode::AttenuatedMip) {
-        for (int c = 0; c < channels; ++c) {
-          float u = std::clamp(frame_.rawTables[c]->normalized(sampleAt(c, p, 0)), 0.f, 1.f);
-          sum[c] += u * frame_.ratio;
-          best[c] = std::max(best[c], u * std::exp(-frame_.attenuation * sum[c]));
-        }
-      } else if constexpr (mode == Mode::Iso) {
-        for (int c = 0; c < channels; ++c) {
-          float value = sampleAt(c, p, 0);
-          if (hasPrevious_[c]) {
-            for (float iso : frame_.isoValues) {
-              float fa = previous_[c] - iso, fb = value - iso;
-              if ((fa < 0) == (fb < 0) && fb != 0 && fa != 0) continue;
-              if (fa == 0 && fb == 0) continue;
-              float hit = fa == 0 ? previousT_[c] : refine(c, iso, previousT_[c], fa, t, fb);
-              if (hit < isoHitT) isoHitT = hit, isoChannel = c, isoValue = iso;
+      }
+      const int64_t end = std::max(k + 1, int64_t(std::ceil(std::min(exit, double(tLast) + step) / step - offset_)));
+      for (; k < end; ++k) {
+        t = (float(k) + offset_) * step;
+        if (t > tLast) goto finished;
+        p[0] = origin_[0] + direction_[0] * t, p[1] = origin_[1] + direction_[1] * t, p[2] = origin_[2] + direction_[2] * t;
+        const TilePoint at = locate(p);
+        ++count;
+        if constexpr (mode == Mode::Dvr || mode == Mode::Boundary) {
+          float sampleColor[3] = {0, 0, 0}, sampleAlpha = 0, transmittance = 1, weight = 0;
+          for (int c = 0; c < channels; ++c) {
+            float value = tileSample(values[c], at);
+            const ColorTable::Entry& entry = frame_.tables[c]->lookup(value);
+            float a;
+            float g[3];
+            bool haveGradient = false;
+            if constexpr (mode == Mode::Dvr) {
+              a = entry.a;
+              if (a <= 0.f) continue;
+            } else {
+              tileGradient(gradients[c], at, g);
+              haveGradient = true;
+              float magnitude = std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
+              if (frame_.gradientThreshold && magnitude < *frame_.gradientThreshold) continue;
+              float base = std::min(magnitude * frame_.boundaryScale[c], 1.f) * frame_.opacityScale[c];
+              base = std::min(base, 1.f);
+              a = frame_.correctedOpacity[size_t(base * float(FrameSetup::kOpacitySteps - 1) + 0.5f)];
+              if (a <= 0.f) continue;
             }
+            float rgb[3] = {entry.r, entry.g, entry.b};
+            if (frame_.lighting[c].enabled) {
+              if (!haveGradient) tileGradient(gradients[c], at, g);
+              shade(rgb, g, towardsEye_, frame_.lighting[c]);
+            }
+            transmittance *= 1 - a;
+            weight += a;
+            for (int i = 0; i < 3; ++i) sampleColor[i] += a * rgb[i];
           }
-          previous_[c] = value;
-          previousT_[c] = t;
-          hasPrevious_[c] = true;
+          if (weight <= 0) continue;
+          sampleAlpha = 1 - transmittance;
+          float scale = (1 - alpha) * sampleAlpha / weight;
+          for (int i = 0; i < 3; ++i) color[i] += scale * sampleColor[i];
+          alpha += (1 - alpha) * sampleAlpha;
+          if (alpha >= kOpaque) goto finished;
+        } else if constexpr (mode == Mode::Mip || mode == Mode::Minip) {
+          for (int c = 0; c < channels; ++c) {
+            float value = tileSample(values[c], at);
+            best[c] = mode == Mode::Mip ? std::max(best[c], value) : std::min(best[c], value);
+          }
+        } else if constexpr (mode == Mode::Average) {
+          for (int c = 0; c < channels; ++c) sum[c] += tileSample(values[c], at);
+        } else if constexpr (mode == Mode::AttenuatedMip) {
+          for (int c = 0; c < channels; ++c) {
+            float u = std::clamp(frame_.rawTables[c]->normalized(tileSample(values[c], at)), 0.f, 1.f);
+            sum[c] += u * frame_.ratio;
+            best[c] = std::max(best[c], u * std::exp(-frame_.attenuation * sum[c]));
+          }
+        } else if constexpr (mode == Mode::Iso) {
+          for (int c = 0; c < channels; ++c) {
+            float value = tileSample(values[c], at);
+            if (hasPrevious_[c]) {
+              for (float iso : frame_.isoValues) {
+                float fa = previous_[c] - iso, fb = value - iso;
+                if ((fa < 0) == (fb < 0) && fb != 0 && fa != 0) continue;
+                if (fa == 0 && fb == 0) continue;
+                float hit = fa == 0 ? previousT_[c] : refine(c, iso, previousT_[c], fa, t, fb);
+                if (hit < isoHitT) isoHitT = hit, isoChannel = c, isoValue = iso;
+              }
+            }
+            previous_[c] = value;
+            previousT_[c] = t;
+            hasPrevious_[c] = true;
+          }
+          if (isoChannel >= 0) goto finished;
         }
-        if (isoChannel >= 0) break;
       }
+      if (!(exit < std::numeric_limits<double>::infinity())) break;  // the last tile: all its samples are taken
+      stepWalk(walk);
     }
+  finished:
     counters_.samples += count;
 
     if constexpr (mode == Mode::Dvr || mode == Mode::Boundary) {
@@ -460,6 +552,7 @@ class RayTracer {
   TileCounters& counters_;
   std::optional<FieldAccessor> accessors_[kMaxChannels];
   float origin_[3], direction_[3], towardsEye_[3];
+  float tileOrigin_[3];  // first voxel of the tile being sampled
   double inverseDirection_[3];
   double tNear_ = 0, tFar_ = 0;
   float offset_ = 0;
@@ -545,6 +638,7 @@ Image VolumeRenderer::render(const RenderSettings& settings, RenderStats* stats,
     frame.boxLow[axis] = -0.5f;
     frame.boxHigh[axis] = float(grid.dims[axis]) - 0.5f;
     frame.inverseTwoSpacing[axis] = float(0.5 / grid.spacing[axis]);
+    frame.maxPosition[axis] = float(grid.dims[axis] - 1);
   }
   if (settings.crop) {
     const auto& crop = *settings.crop;
