@@ -32,16 +32,13 @@ BrickMap::BrickMap(Field& field) : field_(field), brickSize_(field.brickSize()) 
   constexpr int64_t tile = kTile;
   Index3 tiles{(dims.x + tile - 1) / tile, (dims.y + tile - 1) / tile, (dims.z + tile - 1) / tile};
   tileCounts_ = tiles;
-  tileMinimum_ = std::make_unique<float[]>(size_t(tiles.product()));
-  tileMaximum_ = std::make_unique<float[]>(size_t(tiles.product()));
+  tiles_ = std::make_unique<TileInfo[]>(size_t(tiles.product()));
   uint64_t voxels = checkedProduct({uint64_t(tiles.x), uint64_t(tiles.y), uint64_t(tiles.z), uint64_t(kTileValues)},
                                    "render copy");
   checkAllocation(voxels * sizeof(float), "the renderer's copy of the field");
   tiled_ = std::make_unique_for_overwrite<float[]>(size_t(voxels));
   const int64_t tileStride[3] = {kTileValues, kTileValues * tiles.x, kTileValues * tiles.x * tiles.y};
   const int64_t withinStride[3] = {1, kStored, kStored * kStored};
-  tileState_ = std::make_unique<std::atomic<uint8_t>[]>(size_t(tiles.product()));
-  for (int64_t index = 0; index < tiles.product(); ++index) tileState_[size_t(index)].store(kUnknown);
   gradientState_ = std::make_unique<std::atomic<uint8_t>[]>(size_t(tiles.product()));
   for (int64_t index = 0; index < tiles.product(); ++index) gradientState_[size_t(index)].store(kUnknown);
   for (Index3 below = counts_; below.x > 1 || below.y > 1 || below.z > 1;) {
@@ -174,12 +171,12 @@ void BrickMap::prepareTileSlow(int64_t tx, int64_t ty, int64_t tz, float& minimu
   }
   minimum = low, maximum = high;
   // One thread publishes; another one arriving meanwhile uses the range it computed itself.
-  std::atomic<uint8_t>& state = tileState_[size_t(tileIndex(tx, ty, tz))];
+  TileInfo& info = tiles_[size_t(tileIndex(tx, ty, tz))];
   uint8_t expected = kUnknown;
-  if (!state.compare_exchange_strong(expected, kClaimed, std::memory_order_acq_rel)) return;
-  tileMinimum_[size_t(tileIndex(tx, ty, tz))] = low;
-  tileMaximum_[size_t(tileIndex(tx, ty, tz))] = high;
-  state.store(kRanged, std::memory_order_release);
+  if (!info.state.compare_exchange_strong(expected, kClaimed, std::memory_order_acq_rel)) return;
+  info.minimum = low;
+  info.maximum = high;
+  info.state.store(kRanged, std::memory_order_release);
 }
 
 void BrickMap::childRanged(int level, int64_t cx, int64_t cy, int64_t cz) {

@@ -60,9 +60,10 @@ class BrickMap {
     int64_t tile = tileIndex(tx, ty, tz);
     int shift = brickShift_ - 3;
     markTouched(brickIndex(tx >> shift, ty >> shift, tz >> shift));
-    if (tileState_[size_t(tile)].load(std::memory_order_acquire) == kRanged) {
-      minimum = tileMinimum_[size_t(tile)];
-      maximum = tileMaximum_[size_t(tile)];
+    const TileInfo& info = tiles_[size_t(tile)];
+    if (info.state.load(std::memory_order_acquire) == kRanged) {
+      minimum = info.minimum;
+      maximum = info.maximum;
       return;
     }
     prepareTileSlow(tx, ty, tz, minimum, maximum);
@@ -138,8 +139,12 @@ class BrickMap {
   std::unique_ptr<float[]> minimum_, maximum_;
   std::unique_ptr<float[]> tiled_;
   Index3 tileCounts_;
-  std::unique_ptr<std::atomic<uint8_t>[]> tileState_;
-  std::unique_ptr<float[]> tileMinimum_, tileMaximum_;
+  // Together, so that a ray entering a tile reads one cache line.
+  struct TileInfo {
+    std::atomic<uint8_t> state{kUnknown};
+    float minimum = 0, maximum = 0;
+  };
+  std::unique_ptr<TileInfo[]> tiles_;
   std::vector<int64_t> offsets_[3];
   // Per axis and coordinate, the offsets of every slot holding that voxel (its own, the previous
   // tile's extra layer, the repeats beyond the edge): slots_[axis][slotStart_[axis][v] ..

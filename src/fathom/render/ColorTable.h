@@ -31,6 +31,16 @@ class ColorTable {
     return int(position + 0.5f);
   }
   const Entry& lookup(float value) const { return entries_[size_t(indexOf(value))]; }
+  // The same lookup as a small value the ray caster keeps in registers for a whole ray.
+  struct Lookup {
+    const Entry* entries;
+    float scale, offset;
+    const Entry& operator()(float value) const {
+      float position = std::min(std::max(value * scale + offset, 0.f), float(kSize - 1));
+      return entries[int(position + 0.5f)];
+    }
+  };
+  Lookup lookupView() const { return {entries_.data(), scale_, offset_}; }
   // Intensity normalized to the table's range, unclamped.
   float normalized(float value) const { return (value - float(low_)) / float(high_ - low_); }
 

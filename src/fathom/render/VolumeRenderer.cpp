@@ -40,6 +40,9 @@ Mode parseMode(const std::string& name) {
   throw ParameterError("unknown render mode '" + name + "' (dvr, mip, minip, average, attenuated_mip, iso, boundary)");
 }
 
+typedef float Vec4f __attribute__((vector_size(16)));
+typedef int32_t Vec4i __attribute__((vector_size(16)));
+
 constexpr int kTile = 16;
 constexpr float kOpaque = 0.99f;
 constexpr int kMaxChannels = 8;
@@ -89,6 +92,7 @@ struct FrameSetup {
   const Camera* camera;
   Vec3 spacing, center;  // index = physical / spacing + center
   float step;            // sample distance, physical
+  double inverseStep;
   float ratio;           // step / reference distance (the smallest spacing)
   float boxLow[3], boxHigh[3];
   std::vector<std::array<double, 4>> clipPlanes;
@@ -102,6 +106,7 @@ struct FrameSetup {
   bool skipping;
   Index3 tileCounts, brickCounts;
   int64_t brickSize;
+  int brickShift;
   int macroLevels = 0;
   std::vector<Index3> macroCounts;  // per BrickMap macro level 1..macroLevels
   // Per visible channel:
@@ -126,6 +131,7 @@ inline uint8_t toByte(float value) { return uint8_t(std::clamp(value, 0.f, 1.f) 
 class RayTracer {
  public:
   RayTracer(const FrameSetup& frame, TileCounters& counters) : frame_(frame), counters_(counters) {
+    maxPosition4_ = Vec4f{frame.maxPosition[0], frame.maxPosition[1], frame.maxPosition[2], 0};
     for (int c = 0; c < frame.channelCount; ++c) accessors_[c].emplace(*frame.maps[c]);
   }
 
@@ -167,6 +173,8 @@ class RayTracer {
       origin_[axis] = float(origin[axis]), direction_[axis] = float(direction[axis]);
       inverseDirection_[axis] = direction_[axis] != 0 ? 1.0 / double(direction_[axis]) : 0.0;
     }
+    origin4_ = Vec4f{origin_[0], origin_[1], origin_[2], 0};
+    direction4_ = Vec4f{direction_[0], direction_[1], direction_[2], 0};
     towardsEye_[0] = float(-ray.direction.x), towardsEye_[1] = float(-ray.direction.y), towardsEye_[2] = float(-ray.direction.z);
     tNear_ = tNear, tFar_ = tFar;
     offset_ = frame_.jitter ? jitterOf(px, py) : 0.f;
@@ -275,17 +283,19 @@ class RayTracer {
     int64_t base;  // index into the tile's 9^3 storage of the cell's lower corner
     float fx, fy, fz;
   };
-  TilePoint locate(const float p[3]) const {
+  // All three axes at once in 4-wide vectors (GCC/Clang vector extensions: SSE, AVX or NEON).
+  TilePoint locate(Vec4f position) const {
+    const Vec4f zero = {0, 0, 0, 0};
+    const Vec4i last = {BrickMap::kTile - 1, BrickMap::kTile - 1, BrickMap::kTile - 1, BrickMap::kTile - 1};
+    position = position < zero ? zero : position;
+    position = position > maxPosition4_ ? maxPosition4_ : position;
+    Vec4f local = position - tileOrigin4_;
+    // Truncation; a sample a rounding error outside the tile stays in its cell (weights off by ~1e-6).
+    Vec4i index = __builtin_convertvector(local, Vec4i);
+    index = index > last ? last : index;
+    Vec4f fraction = local - __builtin_convertvector(index, Vec4f);
     TilePoint point;
-    int64_t index[3];
-    float fraction[3];
-    for (int axis = 0; axis < 3; ++axis) {
-      float local = std::clamp(p[axis], 0.f, frame_.maxPosition[axis]) - tileOrigin_[axis];
-      // A sample a rounding error outside the tile stays in its cell (weights off by ~1e-6).
-      index[axis] = std::clamp<int64_t>(int64_t(local), 0, BrickMap::kTile - 1);
-      fraction[axis] = local - float(index[axis]);
-    }
-    point.base = index[0] + BrickMap::kStored * (index[1] + BrickMap::kStored * index[2]);
+    point.base = int64_t(index[0]) + BrickMap::kStored * (int64_t(index[1]) + BrickMap::kStored * int64_t(index[2]));
     point.fx = fraction[0], point.fy = fraction[1], point.fz = fraction[2];
     return point;
   }
@@ -305,20 +315,19 @@ class RayTracer {
   // Trilinear interpolation of the 8 stored gradients, each loaded as four floats (the fourth is
   // the next gradient's x, ignored; the allocation has one float to spare).
   static void tileGradient(const float* gradients, const TilePoint& at, float out[3]) {
-    typedef float Vec4 __attribute__((vector_size(16)));
     constexpr int64_t sy = 3 * BrickMap::kStored, sz = 3 * BrickMap::kStored * BrickMap::kStored;
     const float* g = gradients + 3 * at.base;
     auto load = [](const float* from) {
-      Vec4 value;
+      Vec4f value;
       std::memcpy(&value, from, sizeof value);
       return value;
     };
-    Vec4 g000 = load(g), g100 = load(g + 3), g010 = load(g + sy), g110 = load(g + sy + 3);
-    Vec4 g001 = load(g + sz), g101 = load(g + sz + 3), g011 = load(g + sy + sz), g111 = load(g + sy + sz + 3);
-    Vec4 c00 = g000 + (g100 - g000) * at.fx, c10 = g010 + (g110 - g010) * at.fx;
-    Vec4 c01 = g001 + (g101 - g001) * at.fx, c11 = g011 + (g111 - g011) * at.fx;
-    Vec4 c0 = c00 + (c10 - c00) * at.fy, c1 = c01 + (c11 - c01) * at.fy;
-    Vec4 value = c0 + (c1 - c0) * at.fz;
+    Vec4f g000 = load(g), g100 = load(g + 3), g010 = load(g + sy), g110 = load(g + sy + 3);
+    Vec4f g001 = load(g + sz), g101 = load(g + sz + 3), g011 = load(g + sy + sz), g111 = load(g + sy + sz + 3);
+    Vec4f c00 = g000 + (g100 - g000) * at.fx, c10 = g010 + (g110 - g010) * at.fx;
+    Vec4f c01 = g001 + (g101 - g001) * at.fx, c11 = g011 + (g111 - g011) * at.fx;
+    Vec4f c0 = c00 + (c10 - c00) * at.fy, c1 = c01 + (c11 - c01) * at.fy;
+    Vec4f value = c0 + (c1 - c0) * at.fz;
     out[0] = value[0], out[1] = value[1], out[2] = value[2];
   }
 
@@ -373,6 +382,8 @@ class RayTracer {
     constexpr bool needsGradient = mode == Mode::Dvr || mode == Mode::Boundary;
     const float* values[kMaxChannels];
     const float* gradients[kMaxChannels];
+    ColorTable::Lookup lookups[kMaxChannels];
+    for (int c = 0; c < channels; ++c) lookups[c] = frame_.tables[c]->lookupView();
 
     int64_t k = int64_t(std::ceil(tNear_ / step - offset_));
     const float tLast = float(tFar_);
@@ -405,20 +416,31 @@ class RayTracer {
         // Whole empty bricks, then whole empty macro cells (64^3, 128^3, ... voxels) in one step,
         // seams between their bricks included: an empty ray crosses a handful of regions.
         double skipTo = exit;
-        for (int level = 0; level <= frame_.macroLevels; ++level) {
+        // Most skippable tiles sit in bricks that are not: look at the tile's brick before working
+        // out the ray's way through it.
+        const int tileShift = frame_.brickShift - 3;
+        const int64_t brick[3] = {tile[0] >> tileShift, tile[1] >> tileShift, tile[2] >> tileShift};
+        const int firstLevel = canSkipCell<mode>(0, brick, best) ? 0 : frame_.macroLevels + 1;
+        for (int level = firstLevel; level <= frame_.macroLevels; ++level) {
           int64_t cell[3];
           double cellExit = cellRegionExit(p, t, level, cell);
           if (cellExit < 0 || !canSkipCell<mode>(level, cell, best)) break;
           skipTo = std::max(skipTo, cellExit);
         }
         if (skipTo > tFar_) break;
-        int64_t next = int64_t(std::floor(skipTo / step - offset_)) + 1;
+        // A multiplication, not a division: a sample rounded to just before the face is read
+        // correctly from the next tile too (its stored layer overlaps).
+        int64_t next = int64_t(std::floor(skipTo * frame_.inverseStep - offset_)) + 1;
         // An iso ray resumes at the last position inside the skipped region, so the crossing is
         // bracketed exactly as it would be without skipping.
         if constexpr (mode == Mode::Iso) next -= 1;
         if (next > k) {
           counters_.skipped += next - k;
           k = next;
+          if (mode != Mode::Iso && skipTo == exit) {
+            stepWalk(walk);  // only this tile: the next sample lies beyond its face
+            continue;
+          }
           t = (float(k) + offset_) * step;
           p[0] = origin_[0] + direction_[0] * t, p[1] = origin_[1] + direction_[1] * t, p[2] = origin_[2] + direction_[2] * t;
           startWalk(walk, p);
@@ -426,7 +448,7 @@ class RayTracer {
         }
       }
       int64_t tileIndex = frame_.maps[0]->tileIndex(tile[0], tile[1], tile[2]);
-      for (int axis = 0; axis < 3; ++axis) tileOrigin_[axis] = float(tile[axis] * BrickMap::kTile);
+      for (int axis = 0; axis < 3; ++axis) tileOrigin4_[axis] = float(tile[axis] * BrickMap::kTile);
       for (int c = 0; c < channels; ++c) {
         values[c] = frame_.maps[c]->tileValues(tileIndex);
         if (needsGradient && (mode == Mode::Boundary || frame_.lighting[c].enabled)) {
@@ -434,18 +456,17 @@ class RayTracer {
           gradients[c] = frame_.maps[c]->tileGradients(tileIndex);
         }
       }
-      const int64_t end = std::max(k + 1, int64_t(std::ceil(std::min(exit, double(tLast) + step) / step - offset_)));
+      const int64_t end = std::max(k + 1, int64_t(std::ceil(std::min(exit, double(tLast) + step) * frame_.inverseStep - offset_)));
       for (; k < end; ++k) {
         t = (float(k) + offset_) * step;
         if (t > tLast) goto finished;
-        p[0] = origin_[0] + direction_[0] * t, p[1] = origin_[1] + direction_[1] * t, p[2] = origin_[2] + direction_[2] * t;
-        const TilePoint at = locate(p);
+        const TilePoint at = locate(origin4_ + direction4_ * t);
         ++count;
         if constexpr (mode == Mode::Dvr || mode == Mode::Boundary) {
           float sampleColor[3] = {0, 0, 0}, sampleAlpha = 0, transmittance = 1, weight = 0;
           for (int c = 0; c < channels; ++c) {
             float value = tileSample(values[c], at);
-            const ColorTable::Entry& entry = frame_.tables[c]->lookup(value);
+            const ColorTable::Entry& entry = lookups[c](value);
             float a;
             float g[3];
             bool haveGradient = false;
@@ -552,7 +573,9 @@ class RayTracer {
   TileCounters& counters_;
   std::optional<FieldAccessor> accessors_[kMaxChannels];
   float origin_[3], direction_[3], towardsEye_[3];
-  float tileOrigin_[3];  // first voxel of the tile being sampled
+  Vec4f origin4_, direction4_;  // origin_ and direction_ as vectors (fourth lane unused)
+  Vec4f tileOrigin4_ = {0, 0, 0, 0};  // first voxel of the tile being sampled
+  Vec4f maxPosition4_;
   double inverseDirection_[3];
   double tNear_ = 0, tFar_ = 0;
   float offset_ = 0;
@@ -651,6 +674,7 @@ Image VolumeRenderer::render(const RenderSettings& settings, RenderStats* stats,
   double smallest = std::min({grid.spacing.x, grid.spacing.y, grid.spacing.z});
   if (!(settings.sampleDistance > 0)) throw ParameterError("sample distance must be > 0");
   frame.step = float(settings.sampleDistance * smallest);
+  frame.inverseStep = 1.0 / double(frame.step);
   frame.ratio = float(settings.sampleDistance);
   frame.jitter = settings.jitter;
   for (int i = 0; i < 4; ++i) frame.background[i] = float(std::clamp(settings.background[size_t(i)], 0.0, 1.0));
@@ -696,6 +720,7 @@ Image VolumeRenderer::render(const RenderSettings& settings, RenderStats* stats,
     frame.tileCounts = frame.maps[0]->tileCounts();
     frame.brickCounts = frame.maps[0]->counts();
     frame.brickSize = frame.maps[0]->brickSize();
+    frame.brickShift = frame.maps[0]->brickShift();
     frame.macroLevels = frame.maps[0]->macroLevels();
     for (int level = 1; level <= frame.macroLevels; ++level) frame.macroCounts.push_back(frame.maps[0]->macroCounts(level));
   } else {
