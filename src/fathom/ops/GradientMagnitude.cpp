@@ -40,6 +40,7 @@ void GradientMagnitude::compute(const ConstBlock& input, const Block& output) co
         const float* above = &input.at(in.lower.x, y, zAbove);
         float* a = smoothZ + (y - in.lower.y) * inWidth;
         float* b = deriveZ + (y - in.lower.y) * inWidth;
+#pragma GCC ivdep  // the scratch planes never overlap the input
         for (int64_t i = 0; i < inWidth; ++i) {
           a[i] = below[i] + 2 * here[i] + above[i];
           b[i] = above[i] - below[i];
@@ -54,6 +55,7 @@ void GradientMagnitude::compute(const ConstBlock& input, const Block& output) co
         float* sa = rowSmoothY + 1;
         float* da = rowDeriveY + 1;
         float* sb = rowSmoothYb + 1;
+#pragma GCC ivdep
         for (int64_t i = 0; i < inWidth; ++i) {
           sa[i] = aSouth[i] + 2 * aHere[i] + aNorth[i];
           da[i] = aNorth[i] - aSouth[i];
@@ -64,6 +66,7 @@ void GradientMagnitude::compute(const ConstBlock& input, const Block& output) co
         sa[inWidth] = sa[inWidth - 1], da[inWidth] = da[inWidth - 1], sb[inWidth] = sb[inWidth - 1];
         float* target = &output.at(out.lower.x, y, z);
         const float *saX = sa + xShift, *daX = da + xShift, *sbX = sb + xShift;
+#pragma GCC ivdep
         for (int64_t i = 0; i < width; ++i) {
           float gx = saX[i + 1] - saX[i - 1];
           float gy = daX[i - 1] + 2 * daX[i] + daX[i + 1];

@@ -80,11 +80,12 @@ void applyTwoPoints(const float* __restrict input, float* __restrict output, int
 }
 }  // namespace
 
-// Up to 16 breakpoints: the segment is the number of inner breakpoints <= value (a fixed loop
-// over a padded copy, no branches), then the formula of apply(double), so both give identical
-// floats; NaN compares false everywhere and stays NaN.
+// Up to 16 breakpoints: the segment is the last one whose inner breakpoint is <= value (a fixed
+// loop over a padded copy, no branches; `capacity` the smallest of 4, 8, 16 that holds the table), then
+// the formula of apply(double), so both give identical floats; NaN compares false everywhere and
+// stays NaN.
+template <int capacity>
 void IntensityTable::applySmall(const float* __restrict input, float* __restrict output, int64_t count) const {
-  constexpr int capacity = 16;
   double inner[capacity], starts[capacity], levels[capacity], slopes[capacity];
   const int size = int(points_.size());
   for (int index = 0; index < capacity; ++index) {
@@ -98,12 +99,38 @@ void IntensityTable::applySmall(const float* __restrict input, float* __restrict
   const double firstLevel = points_.front()[1], lastLevel = points_.back()[1];
   for (int64_t index = 0; index < count; ++index) {
     const double value = input[index];
-    int segment = 0;
-    for (int point = 0; point < capacity - 1; ++point) segment += inner[point] <= value;
-    double mapped = levels[segment] + (value - starts[segment]) * slopes[segment];
+    // Selects rather than an index: blends vectorize, gathers of doubles do not.
+    double level = levels[0], start = starts[0], slope = slopes[0];
+    for (int point = 0; point < capacity - 1; ++point) {
+      const bool above = inner[point] <= value;
+      level = above ? levels[point + 1] : level;
+      start = above ? starts[point + 1] : start;
+      slope = above ? slopes[point + 1] : slope;
+    }
+    double mapped = level + (value - start) * slope;
     mapped = value < first ? firstLevel : mapped;
     mapped = value >= last ? lastLevel : mapped;
     output[index] = float(mapped);
+  }
+}
+
+// Many breakpoints (equalize's thousands): the cell grid gives a segment at most a few before the
+// right one; two unconditional steps forward settle almost every value, the rare rest scans on.
+void IntensityTable::applyLarge(const float* __restrict input, float* __restrict output, int64_t count) const {
+  const double first = points_.front()[0], last = points_.back()[0];
+  const double firstLevel = points_.front()[1], lastLevel = points_.back()[1];
+  const size_t lastSegment = points_.size() - 2, lastCell = cellSegment_.size() - 1;
+  for (int64_t index = 0; index < count; ++index) {
+    const double value = input[index];
+    if (!(value >= first && value < last)) {  // outside, or NaN
+      output[index] = std::isnan(value) ? input[index] : float(value < first ? firstLevel : lastLevel);
+      continue;
+    }
+    size_t segment = cellSegment_[std::min(size_t((value - first) * cellScale_), lastCell)];
+    segment += segment < lastSegment && points_[segment + 1][0] <= value;
+    segment += segment < lastSegment && points_[segment + 1][0] <= value;
+    while (segment < lastSegment && points_[segment + 1][0] <= value) ++segment;
+    output[index] = float(points_[segment][1] + (value - points_[segment][0]) * slopes_[segment]);
   }
 }
 
@@ -118,10 +145,16 @@ void IntensityTable::applyRow(const float* input, float* output, int64_t count) 
     return;
   }
   if (size > 16) {
-    for (int64_t index = 0; index < count; ++index) output[index] = apply(input[index]);
+    if (cellSegment_.empty()) {  // all breakpoints at one value: a step
+      for (int64_t index = 0; index < count; ++index) output[index] = apply(input[index]);
+      return;
+    }
+    applyLarge(input, output, count);
     return;
   }
-  applySmall(input, output, count);
+  if (size <= 5) applySmall<4>(input, output, count);
+  else if (size <= 9) applySmall<8>(input, output, count);
+  else applySmall<16>(input, output, count);
 }
 
 IntensityTable IntensityTable::compose(const IntensityTable& first, const IntensityTable& second) {

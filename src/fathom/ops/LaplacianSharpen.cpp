@@ -7,6 +7,21 @@
 
 namespace fathom {
 
+namespace {
+// One output row from its padded center row and the four neighbor rows; __restrict lets the
+// compiler vectorize without runtime overlap checks (the output is another buffer).
+void sharpenRow(const float* __restrict center, const float* __restrict south, const float* __restrict north,
+                const float* __restrict below, const float* __restrict above, float* __restrict target, int64_t width,
+                float strength) {
+  for (int64_t i = 0; i < width; ++i) {
+    float value = center[i];
+    float laplacian =
+        (center[i - 1] + center[i + 1] - 2 * value) + (south[i] + north[i] - 2 * value) + (below[i] + above[i] - 2 * value);
+    target[i] = value - strength * laplacian;
+  }
+}
+}  // namespace
+
 const OperationInfo& LaplacianSharpen::describe() {
   static const OperationInfo info{
       "laplacian_sharpen",
@@ -30,20 +45,16 @@ void LaplacianSharpen::compute(const ConstBlock& input, const Block& output) con
     std::vector<float> padded(size_t(width + 2));
     for (int64_t z = z0; z < z1; ++z)
       for (int64_t y = out.lower.y; y < out.upper.y; ++y) {
-        for (int64_t i = 0; i < width + 2; ++i)
-          padded[size_t(i)] = input.at(std::clamp(out.lower.x - 1 + i, in.lower.x, in.upper.x - 1), y, z);
-        const float* center = padded.data() + 1;
-        const float* south = &input.at(out.lower.x, std::max(y - 1, in.lower.y), z);
-        const float* north = &input.at(out.lower.x, std::min(y + 1, in.upper.y - 1), z);
-        const float* below = &input.at(out.lower.x, y, std::max(z - 1, in.lower.z));
-        const float* above = &input.at(out.lower.x, y, std::min(z + 1, in.upper.z - 1));
-        float* target = &output.at(out.lower.x, y, z);
-        for (int64_t i = 0; i < width; ++i) {
-          float value = center[i];
-          float laplacian = (center[i - 1] + center[i + 1] - 2 * value) + (south[i] + north[i] - 2 * value) +
-                            (below[i] + above[i] - 2 * value);
-          target[i] = value - strength * laplacian;
-        }
+        // The row with one clamped voxel either side: a copy and two edge values, not a clamp per voxel.
+        const float* row = &input.at(out.lower.x, y, z);
+        std::copy(row, row + width, padded.begin() + 1);
+        padded[0] = out.lower.x > in.lower.x ? row[-1] : row[0];
+        padded[size_t(width + 1)] = out.upper.x < in.upper.x ? row[width] : row[width - 1];
+        sharpenRow(padded.data() + 1, &input.at(out.lower.x, std::max(y - 1, in.lower.y), z),
+                   &input.at(out.lower.x, std::min(y + 1, in.upper.y - 1), z),
+                   &input.at(out.lower.x, y, std::max(z - 1, in.lower.z)),
+                   &input.at(out.lower.x, y, std::min(z + 1, in.upper.z - 1)), &output.at(out.lower.x, y, z), width,
+                   strength);
       }
   });
 }
