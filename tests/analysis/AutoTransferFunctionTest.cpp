@@ -51,11 +51,18 @@ TEST(AutoTransferFunction, BandsHoldTheIsovaluesAndTheRestMapsToZero) {
     }
   for (double value = 0; value < 200; value += 0.5)
     EXPECT_LE(mapThrough(tf.points, value), mapThrough(tf.points, value + 0.5)) << value;
-  // Distinct colors, lowest skin-toned, highest bone-white.
+  // Distinct colors from the inside out: highest bone-white, the one around it skin-toned
+  // (warm), the outermost cool.
   EXPECT_NE(tf.coloring.layers[0].color, tf.coloring.layers[1].color);
   EXPECT_NE(tf.coloring.layers[1].color, tf.coloring.layers[2].color);
-  EXPECT_GT(tf.coloring.layers[0].color[0], tf.coloring.layers[0].color[2]);  // warm
   EXPECT_GT(tf.coloring.layers[2].color[2], 0.85);                             // near white
+  EXPECT_GT(tf.coloring.layers[1].color[0], tf.coloring.layers[1].color[2]);  // warm
+  EXPECT_LT(tf.coloring.layers[0].color[0], tf.coloring.layers[0].color[2]);  // cool
+  // Surface layers, translucent outside, nearly opaque inside, fainter the farther out.
+  for (const ColorLayer& layer : tf.coloring.layers) EXPECT_TRUE(layer.surface);
+  EXPECT_GT(tf.coloring.layers[2].opacity, 0.9);
+  EXPECT_LT(tf.coloring.layers[1].opacity, 0.5);
+  EXPECT_LT(tf.coloring.layers[0].opacity, tf.coloring.layers[1].opacity);
 }
 
 TEST(AutoTransferFunction, ChosenPeaksAndErrors) {

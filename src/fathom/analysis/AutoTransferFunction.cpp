@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <string>
 
 #include "fathom/analysis/Smoothing.h"
@@ -14,16 +15,18 @@ namespace fathom {
 
 namespace {
 
-// The lowest iso-value is drawn skin-toned and the highest bone-white (CT: air/skin outside,
-// bone the brightest); those in between get distinct hues.
-constexpr std::array<double, 3> kLowestColor{0.93, 0.70, 0.55}, kHighestColor{1.00, 0.98, 0.90};
-constexpr std::array<std::array<double, 3>, 4> kMiddleColors{
-    {{0.35, 0.65, 1.00}, {0.55, 0.95, 0.45}, {1.00, 0.45, 0.40}, {0.85, 0.55, 1.00}}};
+// Colors by place from the inside out: the innermost (highest) iso-value bone-white, the one
+// around it skin-toned (CT: bone inside skin), any further out (the scanner's field of view, a
+// table, a container) cool hues that read as "not tissue".
+constexpr std::array<double, 3> kInnermostColor{1.00, 0.98, 0.90}, kAroundColor{0.93, 0.70, 0.55};
+constexpr std::array<std::array<double, 3>, 4> kOuterColors{
+    {{0.35, 0.65, 1.00}, {0.55, 0.95, 0.45}, {0.85, 0.55, 1.00}, {1.00, 0.45, 0.40}}};
 
 std::array<double, 3> layerColor(size_t index, size_t count) {
-  if (index == 0) return kLowestColor;
-  if (index + 1 == count) return kHighestColor;
-  return kMiddleColors[(index - 1) % kMiddleColors.size()];
+  const size_t outward = count - 1 - index;
+  if (outward == 0) return kInnermostColor;
+  if (outward == 1) return kAroundColor;
+  return kOuterColors[(outward - 2) % kOuterColors.size()];
 }
 
 }  // namespace
@@ -104,12 +107,13 @@ AutoTransferFunction buildAutoTransferFunction(const ScaleIsovalues& scale, cons
     layer.center = bandMiddle;
     layer.high = bandHigh;
     layer.color = layerColor(index, count);
-    // Outer (lower-valued) surfaces stay translucent so the innermost one shows through. Table
-    // opacity is per voxel and a detected band is several voxels thick, so even 0.2 per voxel
-    // makes an outer shell nearly opaque (the skin hid the skull of the CT heads); a veil of
-    // 0.06-0.14 keeps skin visible and the bone behind it.
-    bool innermost = index + 1 == count;
-    layer.opacity = innermost ? 0.9 : 0.06 + 0.08 * double(index) / double(std::max<size_t>(1, count - 2));
+    // Surface layers: each crossing of a boundary shows its layer's opacity however thick the
+    // boundary is, and plateaus whose values fall inside an interval stay clear (their gradient
+    // is small). Outer (lower-valued) surfaces are translucent, fainter the farther out, so the
+    // innermost one (bone, in CT) shows through the skin in front of it.
+    layer.surface = true;
+    const size_t outward = count - 1 - index;  // 0: the innermost layer
+    layer.opacity = outward == 0 ? 0.95 : 0.4 * std::pow(0.5, double(outward - 1));
     result.coloring.layers.push_back(layer);
   }
   if (rangeHigh > result.points.back()[0]) result.points.push_back({rangeHigh, 1.0});

@@ -30,6 +30,16 @@ double layerOpacity(const ColorLayer& layer, double value) {
   return layer.high > layer.center ? layer.opacity * (layer.high - value) / (layer.high - layer.center) : layer.opacity;
 }
 
+// A surface layer's optical depth per intensity unit: a triangle over [low, high] whose integral
+// is -ln(1 - opacity), the depth that one crossing of the interval accumulates.
+double surfaceDepth(const ColorLayer& layer, double value) {
+  if (!(layer.high > layer.low) || value <= layer.low || value >= layer.high) return 0.0;
+  double total = -std::log1p(-std::min(layer.opacity, 0.999));
+  double peak = 2 * total / (layer.high - layer.low);
+  if (value <= layer.center) return layer.center > layer.low ? peak * (value - layer.low) / (layer.center - layer.low) : peak;
+  return layer.high > layer.center ? peak * (layer.high - value) / (layer.high - layer.center) : peak;
+}
+
 }  // namespace
 
 ColorTable::ColorTable(const ColoringSettings& coloring, double low, double high) {
@@ -50,6 +60,7 @@ ColorTable::ColorTable(const ColoringSettings& coloring, double low, double high
             [](const std::array<double, 2>& a, const std::array<double, 2>& b) { return a[0] < b[0]; });
   Colormap colormap = Colormap::named(coloring.colormap);
   entries_.resize(kSize);
+  std::vector<double> density;  // surface layers' optical depth per intensity unit, per entry
   for (int index = 0; index < kSize; ++index) {
     double t = double(index) / double(kSize - 1);
     double value = low + t * (high - low);
@@ -57,11 +68,15 @@ ColorTable::ColorTable(const ColoringSettings& coloring, double low, double high
     if (!coloring.layers.empty()) {
       // Layers combine like stacked thin slabs: opacities multiply their transmittance, colors
       // mix in proportion to each layer's opacity.
-      double transmittance = 1, weight = 0, r = 0, g = 0, b = 0;
+      double transmittance = 1, weight = 0, r = 0, g = 0, b = 0, depth = 0;
       for (const ColorLayer& layer : coloring.layers) {
         double alpha = std::clamp(layerOpacity(layer, value), 0.0, 1.0);
-        transmittance *= 1 - alpha;
         weight += alpha;
+        if (layer.surface) {
+          depth += surfaceDepth(layer, value);
+        } else {
+          transmittance *= 1 - alpha;
+        }
         r += alpha * layer.color[0];
         g += alpha * layer.color[1];
         b += alpha * layer.color[2];
@@ -69,11 +84,27 @@ ColorTable::ColorTable(const ColoringSettings& coloring, double low, double high
       double alpha = 1 - transmittance;
       if (weight > 0) r /= weight, g /= weight, b /= weight;
       entry = {float(r), float(g), float(b), float(std::clamp(alpha * coloring.opacityScale, 0.0, 1.0))};
+      if (depth > 0) {
+        if (density.empty()) density.assign(kSize, 0.0);
+        density[size_t(index)] = depth * coloring.opacityScale;
+      }
       continue;
     }
     Rgb color = colormap.at(t);
     double alpha = points.empty() ? t : interpolatePoints(points, value);
     entry = {color.r, color.g, color.b, float(std::clamp(alpha * coloring.opacityScale, 0.0, 1.0))};
+  }
+  if (!density.empty()) {
+    // Trapezoids between entries; an entry that any density touches counts as visible for skipping.
+    depths_.assign(kSize, 0.f);
+    surfaceVisible_.assign(kSize, 0);
+    const double spacing = (high - low) / double(kSize - 1);
+    double total = 0;
+    for (int index = 1; index < kSize; ++index) {
+      total += 0.5 * (density[size_t(index - 1)] + density[size_t(index)]) * spacing;
+      depths_[size_t(index)] = float(total);
+      if (density[size_t(index - 1)] > 0 || density[size_t(index)] > 0) surfaceVisible_[size_t(index - 1)] = surfaceVisible_[size_t(index)] = 1;
+    }
   }
   countOpaque();
 }
@@ -89,7 +120,8 @@ ColorTable ColorTable::corrected(double ratio) const {
 void ColorTable::countOpaque() {
   opaqueBefore_.assign(entries_.size() + 1, 0);
   for (size_t index = 0; index < entries_.size(); ++index)
-    opaqueBefore_[index + 1] = opaqueBefore_[index] + (entries_[index].a > 0.f ? 1 : 0);
+    opaqueBefore_[index + 1] =
+        opaqueBefore_[index] + (entries_[index].a > 0.f || (!surfaceVisible_.empty() && surfaceVisible_[index]) ? 1 : 0);
 }
 
 }  // namespace fathom

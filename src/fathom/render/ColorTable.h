@@ -3,6 +3,7 @@
 // (the coloring's range, or the field's). Opacity is stored per reference distance (the smallest
 // voxel spacing); corrected() turns it into opacity per sample for another sample distance.
 #include <algorithm>
+#include <cstdint>
 #include <span>
 #include <vector>
 
@@ -31,16 +32,25 @@ class ColorTable {
     return int(position + 0.5f);
   }
   const Entry& lookup(float value) const { return entries_[size_t(indexOf(value))]; }
+  // Surface layers (ColorLayer::surface), pre-integrated: the optical depth accumulated from the
+  // table's low end up to each entry. A ray step from value u to value v adds |D(v) - D(u)|,
+  // exactly what crossing the values between them costs, however far apart they are in space; so
+  // one crossing of a layer's interval gives the layer's opacity whatever the boundary's width,
+  // and a plateau adds nothing. Empty without such layers.
+  std::span<const float> surfaceDepths() const { return depths_; }
+
   // The same lookup as a small value the ray caster keeps in registers for a whole ray.
   struct Lookup {
     const Entry* entries;
+    const float* depths;  // cumulative surface depths; nullptr without surface layers
     float scale, offset;
-    const Entry& operator()(float value) const {
+    int index(float value) const {
       float position = std::min(std::max(value * scale + offset, 0.f), float(kSize - 1));
-      return entries[int(position + 0.5f)];
+      return int(position + 0.5f);
     }
+    const Entry& operator()(float value) const { return entries[index(value)]; }
   };
-  Lookup lookupView() const { return {entries_.data(), scale_, offset_}; }
+  Lookup lookupView() const { return {entries_.data(), depths_.empty() ? nullptr : depths_.data(), scale_, offset_}; }
   // Intensity normalized to the table's range, unclamped.
   float normalized(float value) const { return (value - float(low_)) / float(high_ - low_); }
 
@@ -57,7 +67,9 @@ class ColorTable {
   double low_ = 0, high_ = 1;
   float scale_ = 1, offset_ = 0;
   std::vector<Entry> entries_;
-  std::vector<int> opaqueBefore_;  // number of entries with opacity > 0 before each index
+  std::vector<float> depths_;
+  std::vector<uint8_t> surfaceVisible_;
+  std::vector<int> opaqueBefore_;  // number of entries with opacity or surface depth > 0 before each index
 };
 
 }  // namespace fathom

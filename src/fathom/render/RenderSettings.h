@@ -16,6 +16,10 @@ struct ColorLayer {
   double low = 0, center = 0, high = 0;
   std::array<double, 3> color{1, 1, 1};  // linear RGB in [0, 1]
   double opacity = 1;
+  // A surface layer: `opacity` is what one crossing of the whole interval shows, however thick or
+  // thin the boundary is in space (the sample's opacity grows with the gradient magnitude, so a
+  // noisy plateau inside the interval stays clear). Otherwise opacity is per unit distance.
+  bool surface = false;
 };
 
 struct ColoringSettings {

@@ -89,7 +89,7 @@ std::array<double, 4> color(const json& value, const std::string& path) {
 
 ColorLayer readLayer(const json& value, const std::string& path) {
   requireObject(value, path);
-  rejectUnknownKeys(value, {"low", "center", "high", "color", "opacity"}, path);
+  rejectUnknownKeys(value, {"low", "center", "high", "color", "opacity", "surface"}, path);
   ColorLayer layer;
   for (const char* key : {"low", "center", "high"})
     if (!value.contains(key)) fail(path, std::string("missing \"") + key + "\"");
@@ -102,6 +102,7 @@ ColorLayer readLayer(const json& value, const std::string& path) {
     layer.color = {rgba[0], rgba[1], rgba[2]};
   }
   if (value.contains("opacity")) layer.opacity = between(number(value["opacity"], path + "/opacity"), 0, 1, path + "/opacity");
+  if (value.contains("surface")) layer.surface = boolean(value["surface"], path + "/surface");
   return layer;
 }
 
@@ -242,7 +243,7 @@ json toJson(const ColoringSettings& coloring) {
     out["layers"] = json::array();
     for (const ColorLayer& layer : coloring.layers)
       out["layers"].push_back({{"low", layer.low}, {"center", layer.center}, {"high", layer.high},
-                               {"color", layer.color}, {"opacity", layer.opacity}});
+                               {"color", layer.color}, {"opacity", layer.opacity}, {"surface", layer.surface}});
   }
   out["shading"] = coloring.shading;
   out["ambient"] = coloring.ambient;

@@ -383,7 +383,13 @@ class RayTracer {
     const float* values[kMaxChannels];
     const float* gradients[kMaxChannels];
     ColorTable::Lookup lookups[kMaxChannels];
-    for (int c = 0; c < channels; ++c) lookups[c] = frame_.tables[c]->lookupView();
+    // Surface layers: the cumulative depth at the last sample, and its color as composited.
+    float previousDepth[kMaxChannels], previousColor[kMaxChannels][3];
+    bool havePreviousDepth[kMaxChannels];
+    for (int c = 0; c < channels; ++c) {
+      lookups[c] = frame_.tables[c]->lookupView();
+      havePreviousDepth[c] = false;
+    }
 
     int64_t k = int64_t(std::ceil(tNear_ / step - offset_));
     const float tLast = float(tFar_);
@@ -437,6 +443,25 @@ class RayTracer {
         if (next > k) {
           counters_.skipped += next - k;
           k = next;
+          if constexpr (mode == Mode::Dvr) {
+            // Every value in skipped regions has one cumulative depth (no surface interval lies in
+            // their ranges, and successive regions share their face voxels): the step into them is
+            // counted at the next sample.
+            for (int c = 0; c < channels; ++c)
+              if (lookups[c].depths) {
+                const float depth = lookups[c].depths[lookups[c].index(low[c])];
+                if (havePreviousDepth[c]) {
+                  // Composited now, in the last sample's color: the crossing lies between it and
+                  // the skipped region.
+                  const float a = 1 - std::exp(-std::fabs(depth - previousDepth[c]));
+                  for (int i = 0; i < 3; ++i) color[i] += (1 - alpha) * a * previousColor[c][i];
+                  alpha += (1 - alpha) * a;
+                }
+                previousDepth[c] = depth;
+                havePreviousDepth[c] = true;
+              }
+            if (alpha >= kOpaque) break;
+          }
           if (mode != Mode::Iso && skipTo == exit) {
             stepWalk(walk);  // only this tile: the next sample lies beyond its face
             continue;
@@ -466,12 +491,22 @@ class RayTracer {
           float sampleColor[3] = {0, 0, 0}, sampleAlpha = 0, transmittance = 1, weight = 0;
           for (int c = 0; c < channels; ++c) {
             float value = tileSample(values[c], at);
-            const ColorTable::Entry& entry = lookups[c](value);
+            const int index = lookups[c].index(value);
+            const ColorTable::Entry& entry = lookups[c].entries[index];
             float a;
             float g[3];
             bool haveGradient = false;
             if constexpr (mode == Mode::Dvr) {
               a = entry.a;
+              if (lookups[c].depths) {
+                // Surface layers: the depth of the values crossed since the last sample.
+                const float depth = lookups[c].depths[index];
+                if (!havePreviousDepth[c]) previousDepth[c] = depth, havePreviousDepth[c] = true;
+                const float crossed = std::fabs(depth - previousDepth[c]);
+                previousDepth[c] = depth;
+                previousColor[c][0] = entry.r, previousColor[c][1] = entry.g, previousColor[c][2] = entry.b;  // shaded below
+                if (crossed > 0.f) a = 1 - (1 - a) * std::exp(-crossed);
+              }
               if (a <= 0.f) continue;
             } else {
               tileGradient(gradients[c], at, g);
@@ -488,6 +523,8 @@ class RayTracer {
               if (!haveGradient) tileGradient(gradients[c], at, g);
               shade(rgb, g, towardsEye_, frame_.lighting[c]);
             }
+            if constexpr (mode == Mode::Dvr)
+              for (int i = 0; i < 3; ++i) previousColor[c][i] = rgb[i];
             transmittance *= 1 - a;
             weight += a;
             for (int i = 0; i < 3; ++i) sampleColor[i] += a * rgb[i];
