@@ -12,43 +12,14 @@
 #include <memory>
 #include <optional>
 
+#include "BenchVolume.h"
 #include "fathom/core/Parallel.h"
 #include "fathom/render/VolumeRenderer.h"
 
 namespace {
 
 using namespace fathom;
-constexpr int kSize = 256;
-
-// Shells, blobs and texture with empty space around them: what CT and microscopy volumes look
-// like to a ray caster. bench/peers/make_volume.py computes the same values with numpy.
-std::shared_ptr<std::vector<float>> makeVolume() {
-  auto values = std::make_shared<std::vector<float>>(size_t(kSize) * kSize * kSize);
-  if (const char* path = std::getenv("FATHOM_BENCH_VOLUME")) {
-    std::ifstream stream(path, std::ios::binary);
-    std::vector<unsigned char> bytes(values->size());
-    stream.read(reinterpret_cast<char*>(bytes.data()), std::streamsize(bytes.size()));
-    if (!stream) std::abort();
-    for (size_t index = 0; index < bytes.size(); ++index) (*values)[index] = float(bytes[index]);
-    return values;
-  }
-  const double centers[4][3] = {{0.2, 0.1, 0}, {-0.3, 0.2, 0.1}, {0, -0.3, -0.2}, {0.1, 0.1, 0.35}};
-  parallelFor(0, kSize, 1, [&](int64_t begin, int64_t end) {
-    for (int64_t z = begin; z < end; ++z)
-      for (int64_t y = 0; y < kSize; ++y)
-        for (int64_t x = 0; x < kSize; ++x) {
-          double u[3] = {x / (kSize - 1.0) * 2 - 1, y / (kSize - 1.0) * 2 - 1, z / (kSize - 1.0) * 2 - 1};
-          double r = std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
-          double value = 0.8 * std::exp(-std::pow((r - 0.6) / 0.05, 2));
-          for (const auto& c : centers)
-            value += 0.6 * std::exp(-((u[0] - c[0]) * (u[0] - c[0]) + (u[1] - c[1]) * (u[1] - c[1]) +
-                                      (u[2] - c[2]) * (u[2] - c[2])) / 0.02);
-          if (r < 0.6) value += 0.1 * std::pow(std::sin(8 * u[0]) * std::sin(8 * u[1]) * std::sin(8 * u[2]), 2);
-          (*values)[size_t((z * kSize + y) * kSize + x)] = float(std::floor(255 * std::clamp(value, 0.0, 1.0)));
-        }
-  });
-  return values;
-}
+constexpr int kSize = bench::kVolumeSize;
 
 struct Fixture {
   std::optional<ThreadLimit> limit;
@@ -57,7 +28,7 @@ struct Fixture {
     if (const char* threads = std::getenv("FATHOM_THREADS")) limit.emplace(std::atoi(threads));
     Grid grid;
     grid.dims = {kSize, kSize, kSize};
-    auto field = std::make_shared<DenseField>(grid, makeVolume());
+    auto field = std::make_shared<DenseField>(grid, bench::makeBenchVolume());
     ColoringSettings coloring;
     coloring.colormap = "viridis";
     coloring.range = std::array<double, 2>{0, 255};

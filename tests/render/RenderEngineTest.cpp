@@ -2,6 +2,8 @@
 // integrated evaluation computes only what the rays reach.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "RenderTestSupport.h"
 #include "fathom/pipeline/EvaluationMode.h"
 #include "fathom/render/ImageCompare.h"
@@ -70,6 +72,36 @@ TEST(RenderEngine, IntegratedEvaluationComputesOnlyWhatRaysReach) {
   Image full = renderWith(EvaluationMode::Reconstruct, "dvr", nullptr, &reconstructed, true);
   EXPECT_EQ(reconstructed.steps.back().voxelsComputed, uint64_t(80 * 72 * 64));
   EXPECT_LE(compareImages(full, renderWith(EvaluationMode::Integrated, "dvr", nullptr, nullptr, true)).maxChannelDifference, 1);
+}
+
+// A small object in a large empty (constant) volume: rays cross empty space everywhere, and the
+// engine's bounds prove it transparent without computing it (Field::bound), so integrated
+// evaluation computes little more than the bricks around the object; the image is the same.
+TEST(RenderEngine, EmptySpaceIsProvenEmptyWithoutComputingIt) {
+  auto volume = std::make_shared<const Volume>(test::makeVolume({96, 96, 96}, [](int64_t x, int64_t y, int64_t z) {
+    double r = std::sqrt((x - 47.5) * (x - 47.5) + (y - 47.5) * (y - 47.5) + (z - 47.5) * (z - 47.5));
+    return r < 10 ? 1000.0 : 0.0;
+  }));
+  auto render = [&](EvaluationMode mode, SessionStats& engine) {
+    SessionOptions options;
+    options.mode = mode;
+    options.brickSize = 16;
+    RenderScene scene = makeRenderScene(volume, chain(), options);
+    scene.channels[0].coloring.opacityPoints = {{0, 0}, {100, 0}, {1000, 0.5}};
+    scene.settings.view.width = scene.settings.view.height = 64;
+    VolumeRenderer renderer(scene.channels);
+    Image image = renderer.render(scene.settings);
+    engine = scene.session->stats(0);
+    return image;
+  };
+  SessionStats integrated, reconstructed;
+  Image lazy = render(EvaluationMode::Integrated, integrated);
+  Image full = render(EvaluationMode::Reconstruct, reconstructed);
+  const double voxels = 96.0 * 96 * 96;
+  EXPECT_EQ(double(reconstructed.steps.back().voxelsComputed), voxels);
+  // The sphere's bricks and their neighbors: 64 of the 216 bricks at most.
+  EXPECT_LT(double(integrated.steps.back().voxelsComputed), 0.3 * voxels);
+  EXPECT_LE(compareImages(full, lazy).maxChannelDifference, 1);
 }
 
 }  // namespace

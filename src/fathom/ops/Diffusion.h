@@ -15,6 +15,7 @@ class Diffusion final : public Operation {
   const OperationInfo& info() const override { return describe(); }
   Index3 radius() const override { return {iterations_, iterations_, iterations_}; }
   void compute(const ConstBlock& input, const Block& output) const override;
+  ValueBound outputBound(ValueBound input) const override { return input; }  // each explicit step (dt <= 1/7) a convex combination of neighbors
 
  private:
   template <bool Exponential>

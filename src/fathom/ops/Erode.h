@@ -12,6 +12,7 @@ class Erode final : public Operation {
   const OperationInfo& info() const override { return describe(); }
   Index3 radius() const override { return {size_ / 2, size_ / 2, size_ / 2}; }
   void compute(const ConstBlock& input, const Block& output) const override;
+  ValueBound outputBound(ValueBound input) const override { return input; }  // a minimum
 
  private:
   int size_;

@@ -16,6 +16,7 @@ class Gaussian final : public Operation {
   const OperationInfo& info() const override { return describe(); }
   Index3 radius() const override { return radius_; }
   void compute(const ConstBlock& input, const Block& output) const override;
+  ValueBound outputBound(ValueBound input) const override { return input; }  // normalized non-negative weights
 
   // Sigma per axis in voxels, after the physical conversion.
   std::array<double, 3> sigmaVoxels() const { return sigma_; }

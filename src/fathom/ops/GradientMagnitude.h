@@ -14,6 +14,9 @@ class GradientMagnitude final : public Operation {
   const OperationInfo& info() const override { return describe(); }
   Index3 radius() const override { return {1, 1, 1}; }
   void compute(const ConstBlock& input, const Block& output) const override;
+  // Each Sobel component (positive weights summing to 16, over 32) is at most half the input's
+  // spread, so the magnitude is at most sqrt(3)/2 of it.
+  ValueBound outputBound(ValueBound input) const override { return {0.0, 0.8660254037844387 * (input.high - input.low)}; }
 };
 
 }  // namespace fathom

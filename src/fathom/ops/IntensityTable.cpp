@@ -39,6 +39,21 @@ IntensityTable::IntensityTable(std::vector<Point> points) : points_(std::move(po
   }
 }
 
+ValueBound ValueBound::unbounded() {
+  return {-std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
+}
+
+bool ValueBound::bounded() const { return std::isfinite(low) && std::isfinite(high) && low <= high; }
+
+ValueBound IntensityTable::bound(ValueBound input) const {
+  if (points_.empty() || !input.bounded()) return input;
+  ValueBound result{std::min(apply(input.low), apply(input.high)), std::max(apply(input.low), apply(input.high))};
+  for (const Point& point : points_)
+    if (point[0] >= input.low && point[0] <= input.high)
+      result.low = std::min(result.low, point[1]), result.high = std::max(result.high, point[1]);
+  return result;
+}
+
 size_t IntensityTable::segmentOf(double value) const {
   size_t segment = 0;
   if (!cellSegment_.empty()) {

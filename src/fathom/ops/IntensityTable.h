@@ -12,6 +12,13 @@
 
 namespace fathom {
 
+// A closed interval of values; unbounded() when nothing is known.
+struct ValueBound {
+  double low = 0, high = 0;
+  static ValueBound unbounded();
+  bool bounded() const;
+};
+
 class IntensityTable {
  public:
   using Point = std::array<double, 2>;  // {in, out}
@@ -25,6 +32,9 @@ class IntensityTable {
   const std::vector<Point>& points() const { return points_; }
 
   double apply(double value) const;
+  // The smallest interval holding apply(v) for every v in `input` (the table is piecewise linear:
+  // its ends and the breakpoints inside decide).
+  ValueBound bound(ValueBound input) const;
   float apply(float value) const { return float(apply(double(value))); }
   // output[i] = apply(input[i]); input and output may be the same span.
   void apply(std::span<const float> input, std::span<float> output) const;

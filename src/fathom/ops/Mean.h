@@ -13,6 +13,7 @@ class MeanFilter final : public Operation {
   const OperationInfo& info() const override { return describe(); }
   Index3 radius() const override;
   void compute(const ConstBlock& input, const Block& output) const override;
+  ValueBound outputBound(ValueBound input) const override { return input; }  // an average
 
  private:
   int size_;

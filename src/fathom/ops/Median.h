@@ -18,6 +18,7 @@ class Median final : public Operation {
   const OperationInfo& info() const override { return describe(); }
   Index3 radius() const override { return {size_ / 2, size_ / 2, size_ / 2}; }
   void compute(const ConstBlock& input, const Block& output) const override;
+  ValueBound outputBound(ValueBound input) const override { return input; }  // an order statistic
 
   // Compare-exchanges the network performs per 16 voxels (for the benchmark's record).
   size_t comparatorCount() const { return network_.size(); }

@@ -54,6 +54,17 @@ class Operation {
   virtual bool needsWholeInput() const { return false; }
   virtual void prepare(const ConstBlock& wholeInput) {}
 
+  // Conservative bounds of the output where every input value compute() reads lies in [low, high]
+  // (finite, low <= high), so the engine can prove a region uninteresting (all transparent, say)
+  // without computing it. Pointwise steps answer through their table (equalize only once
+  // prepared); smoothing and order filters keep [low, high]; others that cannot say return
+  // unbounded(). Overrides may be exact in real arithmetic: the engine widens the final bound by a
+  // margin for float rounding.
+  virtual ValueBound outputBound(ValueBound input) const {
+    if (isPointwise() && !needsWholeInput()) return intensityTable().bound(input);
+    return ValueBound::unbounded();
+  }
+
   // Writes output.box. Precondition: input.box == output.box.grown(radius()) clipped to the volume.
   // Samples outside the volume take the value of the nearest voxel (clamp to edge), which is the
   // same as clamping indices to input.box; so a brick and the whole volume give identical values.

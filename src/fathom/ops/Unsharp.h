@@ -1,4 +1,6 @@
 #pragma once
+#include <algorithm>
+
 #include "fathom/ops/Mean.h"
 
 namespace fathom {
@@ -12,6 +14,12 @@ class Unsharp final : public Operation {
   const OperationInfo& info() const override { return describe(); }
   Index3 radius() const override { return mean_.radius(); }
   void compute(const ConstBlock& input, const Block& output) const override;
+  // k V + (1 - k) mean, V and the mean anywhere in the input's bound.
+  ValueBound outputBound(ValueBound input) const override {
+    double k = k_;
+    return {std::min(k * input.low, k * input.high) + std::min((1 - k) * input.low, (1 - k) * input.high),
+            std::max(k * input.low, k * input.high) + std::max((1 - k) * input.low, (1 - k) * input.high)};
+  }
 
  private:
   float k_;

@@ -23,6 +23,60 @@ Engine::Engine(std::shared_ptr<const Volume> volume, EngineOptions options)
 
 void Engine::setMemoryBudget(uint64_t bytes) { cache_.setBudget(bytes ? bytes : defaultMemoryBudget()); }
 
+bool Engine::sourceBound(int channel, const Box& box, ValueBound& bound) {
+  std::shared_ptr<SourceBricks> bricks;
+  {
+    std::lock_guard lock(mutex_);
+    auto& entry = sourceBricks_[channel];
+    if (!entry) entry = std::make_shared<SourceBricks>();
+    bricks = entry;
+  }
+  const Grid& grid = volume_->grid();
+  // Ranges per 8^3 cell (not per cache brick): bounds are only as tight as these cells are small.
+  constexpr int64_t size = 8;
+  std::call_once(bricks->once, [&] {
+    const Index3 dims = grid.dims;
+    bricks->counts = {(dims.x + size - 1) / size, (dims.y + size - 1) / size, (dims.z + size - 1) / size};
+    const int64_t count = bricks->counts.product();
+    bricks->minimum.assign(size_t(count), 0.f);
+    bricks->maximum.assign(size_t(count), 0.f);
+    auto values = volume_->channel(channel);
+    parallelFor(0, count, 1, [&](int64_t begin, int64_t end) {
+      for (int64_t brick = begin; brick < end; ++brick) {
+        Index3 b{brick % bricks->counts.x, (brick / bricks->counts.x) % bricks->counts.y,
+                 brick / (bricks->counts.x * bricks->counts.y)};
+        Index3 lower{b.x * size, b.y * size, b.z * size};
+        Box area = Box{lower, lower + Index3{size, size, size}}.intersected(grid.bounds());
+        float low = std::numeric_limits<float>::infinity(), high = -low;
+        bool finite = true;
+        for (int64_t z = area.lower.z; z < area.upper.z; ++z)
+          for (int64_t y = area.lower.y; y < area.upper.y; ++y) {
+            const float* row = values.data() + grid.index(area.lower.x, y, z);
+            for (int64_t x = 0; x < area.upper.x - area.lower.x; ++x) {
+              finite = finite && std::isfinite(row[x]);
+              low = std::min(low, row[x]);
+              high = std::max(high, row[x]);
+            }
+          }
+        bricks->minimum[size_t(brick)] = finite ? low : std::numeric_limits<float>::quiet_NaN();
+        bricks->maximum[size_t(brick)] = finite ? high : std::numeric_limits<float>::quiet_NaN();
+      }
+    });
+  });
+  Box area = box.intersected(grid.bounds());
+  if (area.empty()) return false;
+  bound = {std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
+  for (int64_t bz = area.lower.z / size; bz <= (area.upper.z - 1) / size; ++bz)
+    for (int64_t by = area.lower.y / size; by <= (area.upper.y - 1) / size; ++by)
+      for (int64_t bx = area.lower.x / size; bx <= (area.upper.x - 1) / size; ++bx) {
+        size_t brick = size_t((bz * bricks->counts.y + by) * bricks->counts.x + bx);
+        if (std::isnan(bricks->minimum[brick])) return false;
+        bound.low = std::min(bound.low, double(bricks->minimum[brick]));
+        bound.high = std::max(bound.high, double(bricks->maximum[brick]));
+      }
+  return true;
+}
+
 SourceInfo Engine::sourceInfo(int channel) {
   if (channel < 0 || channel >= volume_->channelCount())
     throw ParameterError("channel " + std::to_string(channel) + " does not exist (the volume has " +

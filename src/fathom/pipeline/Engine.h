@@ -35,6 +35,10 @@ class Engine {
   // Value range of a source channel (computed once), for the operations' SourceInfo.
   SourceInfo sourceInfo(int channel);
 
+  // A conservative value range of source channel `channel` over `box`, from the ranges of 8^3
+  // cells made once per channel; false where a cell holds a non-finite value.
+  bool sourceBound(int channel, const Box& box, ValueBound& bound);
+
   // Counters of the step with chain key `key` (created on first use).
   std::shared_ptr<StepCounters> counters(uint64_t key);
   std::shared_ptr<StepCounters> findCounters(uint64_t key) const;
@@ -57,6 +61,12 @@ class Engine {
 
   mutable std::mutex mutex_;  // guards the maps below (never held while computing)
   std::map<int, SourceInfo> sources_;
+  struct SourceBricks {
+    std::once_flag once;
+    Index3 counts;
+    std::vector<float> minimum, maximum;  // per 8^3 cell; NaN: the cell holds a non-finite value
+  };
+  std::map<int, std::shared_ptr<SourceBricks>> sourceBricks_;
   std::map<uint64_t, std::shared_ptr<StepCounters>> counters_;
   struct Materialized {
     std::shared_ptr<const std::vector<float>> values;

@@ -1,6 +1,8 @@
 #include "fathom/pipeline/Evaluation.h"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 
@@ -492,6 +494,21 @@ std::shared_ptr<Field> Evaluation::field() const {
   if (fullyMaterialized() && finalMaps_.empty())
     return std::make_shared<DenseField>(grid(), evaluateVolume(), engine_->brickSize());
   return std::make_shared<LazyField>(shared_from_this());
+}
+
+bool Evaluation::bound(const Box& region, ValueBound& result) const {
+  Index3 reach{0, 0, 0};
+  for (const ChainStep& step : chain_) reach = reach + step.op->radius();
+  if (!engine_->sourceBound(channel_, region.grown(reach), result)) return false;
+  for (const ChainStep& step : chain_) {
+    result = step.op->outputBound(result);
+    if (!result.bounded()) return false;
+  }
+  // Float arithmetic may overshoot an exact bound by a few units in the last place.
+  const double margin = 1e-5 * std::max({std::fabs(result.low), std::fabs(result.high), result.high - result.low}) + 1e-30;
+  result.low -= margin;
+  result.high += margin;
+  return true;
 }
 
 }  // namespace fathom

@@ -72,6 +72,11 @@ class Evaluation : public std::enable_shared_from_this<Evaluation> {
   // computes bricks on demand through evaluate().
   std::shared_ptr<Field> field() const;
   bool fullyMaterialized() const { return stages_.size() == 1; }
+  // A conservative range of the chain's output over `region` without computing anything: the
+  // source's brick ranges around it (grown by the chain's radii) carried through every step's
+  // outputBound, widened for rounding. False when a step cannot bound its output or the source
+  // holds non-finite values there.
+  bool bound(const Box& region, ValueBound& result) const;
   // For streaming callers (fathom apply) that will never again ask for output below z = `z`:
   // drops the cached bricks that only such requests would need, so the caches hold a few layers
   // of bricks per step instead of the volume.

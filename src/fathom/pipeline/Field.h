@@ -25,6 +25,9 @@ class Field {
   virtual std::span<const float> values() const = 0;
   // Value range of the whole field if known without computing it (for colormaps); false otherwise.
   virtual bool knownRange(float& minimum, float& maximum) const { return false; }
+  // A conservative value range over `region` without computing anything (what lets the renderer
+  // skip space it can prove empty before it is computed); false when none is known.
+  virtual bool bound(const Box& region, float& minimum, float& maximum) const { return false; }
 };
 
 // A field over values that already exist (a loaded channel or a reconstructed result).

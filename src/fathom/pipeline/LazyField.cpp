@@ -1,6 +1,8 @@
 #include "fathom/pipeline/LazyField.h"
 
+#include <cmath>
 #include <cstring>
+#include <limits>
 
 #include "fathom/core/Memory.h"
 #include "fathom/core/Parallel.h"
@@ -15,7 +17,8 @@ LazyField::LazyField(std::shared_ptr<const Evaluation> evaluation)
   brickCounts_ = {(dims.x + brickSize_ - 1) / brickSize_, (dims.y + brickSize_ - 1) / brickSize_,
                   (dims.z + brickSize_ - 1) / brickSize_};
   checkAllocation(uint64_t(dims.product()) * sizeof(float), "the evaluated field");
-  values_.resize(size_t(dims.product()));
+  valueCount_ = size_t(dims.product());
+  values_ = std::make_unique_for_overwrite<float[]>(valueCount_);
   const int64_t count = brickCounts_.product();
   computed_ = std::make_unique<std::atomic<bool>[]>(size_t(count));
   for (int64_t index = 0; index < count; ++index) computed_[size_t(index)].store(false);
@@ -73,12 +76,21 @@ void LazyField::ensure(const Box& requested) {
       const int64_t row = box.size().x;
       for (int64_t z = box.lower.z; z < box.upper.z; ++z)
         for (int64_t y = box.lower.y; y < box.upper.y; ++y)
-          std::memcpy(values_.data() + bounds.offset({box.lower.x, y, z}), brickValues.data() + box.offset({box.lower.x, y, z}),
+          std::memcpy(values_.get() + bounds.offset({box.lower.x, y, z}), brickValues.data() + box.offset({box.lower.x, y, z}),
                       size_t(row) * sizeof(float));
       bricksComputed_.fetch_add(1, std::memory_order_relaxed);
       computed_[slot].store(true, std::memory_order_release);
     }
   });
+}
+
+bool LazyField::bound(const Box& region, float& minimum, float& maximum) const {
+  ValueBound result;
+  if (!evaluation_->bound(region, result)) return false;
+  // Rounded outwards to float.
+  minimum = std::nextafter(float(result.low), -std::numeric_limits<float>::infinity());
+  maximum = std::nextafter(float(result.high), std::numeric_limits<float>::infinity());
+  return std::isfinite(minimum) && std::isfinite(maximum);
 }
 
 }  // namespace fathom

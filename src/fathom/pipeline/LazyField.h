@@ -30,7 +30,8 @@ class LazyField final : public Field {
   int brickSize() const override { return brickSize_; }
   void ensure(const Box& region) override;
   bool isComputed(Index3 brick) const override;
-  std::span<const float> values() const override { return values_; }
+  std::span<const float> values() const override { return {values_.get(), valueCount_}; }
+  bool bound(const Box& region, float& minimum, float& maximum) const override;
 
   // Bricks this field computed (each at most once).
   uint64_t bricksComputed() const { return bricksComputed_.load(); }
@@ -44,7 +45,10 @@ class LazyField final : public Field {
   std::shared_ptr<const Evaluation> evaluation_;
   int brickSize_;
   Index3 brickCounts_;
-  std::vector<float> values_;
+  // Not zeroed: only ensured bricks are ever read, and zeroing a volume-sized buffer on every edit
+  // cost as much as computing a step.
+  std::unique_ptr<float[]> values_;
+  size_t valueCount_ = 0;
   std::unique_ptr<std::atomic<bool>[]> computed_;
   std::unique_ptr<std::mutex[]> locks_;
   std::atomic<uint64_t> bricksComputed_{0};

@@ -61,16 +61,8 @@ BrickMap::BrickMap(Field& field) : field_(field), brickSize_(field.brickSize()) 
   }
   for (int axis = 0; axis < 3; ++axis) {
     offsets_[axis].resize(size_t(dims[axis]));
-    slotStart_[axis].assign(size_t(dims[axis]) + 1, 0);
-    for (int64_t v = 0; v < dims[axis]; ++v) {
+    for (int64_t v = 0; v < dims[axis]; ++v)
       offsets_[axis][size_t(v)] = (v / tile) * tileStride[axis] + (v % tile) * withinStride[axis];
-      slots_[axis].push_back(offsets_[axis][size_t(v)]);
-      if (v % tile == 0 && v > 0) slots_[axis].push_back((v / tile - 1) * tileStride[axis] + tile * withinStride[axis]);
-      if (v == dims[axis] - 1)  // clamp to edge: the last voxel fills its tile's slots beyond the volume
-        for (int64_t slot = v % tile + 1; slot <= tile; ++slot)
-          slots_[axis].push_back((v / tile) * tileStride[axis] + slot * withinStride[axis]);
-      slotStart_[axis][size_t(v) + 1] = int64_t(slots_[axis].size());
-    }
   }
 }
 
@@ -106,32 +98,75 @@ void BrickMap::ensure(int64_t bx, int64_t by, int64_t bz) {
 void BrickMap::recordRange(int64_t bx, int64_t by, int64_t bz) {
   Box box = brickBox(bx, by, bz);
   const Grid& grid = field_.grid();
+  const Index3 dims = grid.dims;
   const float* values = field_.values().data();
-  float* tiled = tiled_.get();
   constexpr float infinity = std::numeric_limits<float>::infinity();
   float low = infinity, high = -infinity;
   for (int64_t z = box.lower.z; z < box.upper.z; ++z)
     for (int64_t y = box.lower.y; y < box.upper.y; ++y) {
       const float* row = values + grid.index(box.lower.x, y, z);
-      for (int64_t x = box.lower.x; x < box.upper.x; ++x) {
-        float value = row[x - box.lower.x];
+      for (int64_t x = 0; x < box.upper.x - box.lower.x; ++x) {
         // NaN compares false both ways and would vanish from a range; let it mean "anything".
-        low = std::min(low, std::isnan(value) ? -infinity : value);
-        high = std::max(high, std::isnan(value) ? infinity : value);
+        low = std::min(low, std::isnan(row[x]) ? -infinity : row[x]);
+        high = std::max(high, std::isnan(row[x]) ? infinity : row[x]);
       }
-      for (int64_t zs = slotStart_[2][size_t(z)]; zs < slotStart_[2][size_t(z) + 1]; ++zs)
-        for (int64_t ys = slotStart_[1][size_t(y)]; ys < slotStart_[1][size_t(y) + 1]; ++ys) {
-          float* tiledRow = tiled + slots_[2][size_t(zs)] + slots_[1][size_t(ys)];
-          for (int64_t x = box.lower.x; x < box.upper.x; ++x)
-            for (int64_t xs = slotStart_[0][size_t(x)]; xs < slotStart_[0][size_t(x) + 1]; ++xs)
-              tiledRow[slots_[0][size_t(xs)]] = row[x - box.lower.x];
-        }
     }
+  // Every tile whose 9^3 slots take voxels from this brick: its own tiles, the tiles before it
+  // whose extra layer is this brick's first, and (at the volume's far edges) the repeats. Slot l
+  // of tile t holds voxel min(8t + l, dims - 1).
+  Index3 firstTile, lastTile;
+  for (int axis = 0; axis < 3; ++axis) {
+    firstTile[axis] = std::max<int64_t>(box.lower[axis] / kTile - 1, 0);
+    lastTile[axis] = (box.upper[axis] - 1) / kTile;
+  }
+  float* tiled = tiled_.get();
+  for (int64_t tz = firstTile.z; tz <= lastTile.z; ++tz)
+    for (int64_t ty = firstTile.y; ty <= lastTile.y; ++ty)
+      for (int64_t tx = firstTile.x; tx <= lastTile.x; ++tx) {
+        float* tile = tiled + tileIndex(tx, ty, tz) * kTileValues;
+        // The slots of this tile whose (clamped) voxel lies in the brick, per axis.
+        int64_t from[3], to[3];
+        const int64_t t[3] = {tx, ty, tz};
+        bool any = true;
+        for (int axis = 0; axis < 3; ++axis) {
+          from[axis] = kStored, to[axis] = 0;
+          for (int64_t slot = 0; slot < kStored; ++slot) {
+            int64_t voxel = std::min(t[axis] * kTile + slot, dims[axis] - 1);
+            if (voxel >= box.lower[axis] && voxel < box.upper[axis]) from[axis] = std::min(from[axis], slot), to[axis] = slot + 1;
+          }
+          any = any && from[axis] < to[axis];
+        }
+        if (!any) continue;
+        for (int64_t lz = from[2]; lz < to[2]; ++lz) {
+          int64_t z = std::min(tz * kTile + lz, dims.z - 1);
+          for (int64_t ly = from[1]; ly < to[1]; ++ly) {
+            int64_t y = std::min(ty * kTile + ly, dims.y - 1);
+            const float* row = values + grid.index(0, y, z);
+            float* slots = tile + (lz * kStored + ly) * kStored;
+            for (int64_t lx = from[0]; lx < to[0]; ++lx) slots[lx] = row[std::min(tx * kTile + lx, dims.x - 1)];
+          }
+        }
+      }
   int64_t brick = brickIndex(bx, by, bz);
   minimum_[size_t(brick)] = low;
   maximum_[size_t(brick)] = high;
   state_[size_t(brick)].store(kRanged, std::memory_order_release);
   if (!macros_.empty()) childRanged(1, bx >> 1, by >> 1, bz >> 1);
+}
+
+bool BrickMap::tileBoundSlow(int64_t tx, int64_t ty, int64_t tz, float& minimum, float& maximum) {
+  Box box = Box{{tx * kTile, ty * kTile, tz * kTile}, {tx * kTile + kStored, ty * kTile + kStored, tz * kTile + kStored}}
+                .intersected(field_.grid().bounds());
+  bool known = field_.bound(box, minimum, maximum);
+  // Publishes (the same numbers whichever thread gets there first); "none" is remembered too.
+  TileInfo& info = tiles_[size_t(tileIndex(tx, ty, tz))];
+  uint8_t expected = kUnknown;
+  if (known) {  // written before the state's release store; a racing writer writes the same numbers
+    info.boundMinimum.store(minimum, std::memory_order_relaxed);
+    info.boundMaximum.store(maximum, std::memory_order_relaxed);
+  }
+  info.boundState.compare_exchange_strong(expected, known ? kRanged : kClaimed, std::memory_order_acq_rel);
+  return known;
 }
 
 void BrickMap::ensureVoxels(Index3 lower, Index3 upper) {

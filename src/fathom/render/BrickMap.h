@@ -68,6 +68,19 @@ class BrickMap {
     }
     prepareTileSlow(tx, ty, tz, minimum, maximum);
   }
+  // A range of the tile's 9^3 voxels without computing anything: their own once prepared,
+  // otherwise what the field can bound (Field::bound, kept per tile); false when neither is known.
+  bool tileBound(int64_t tx, int64_t ty, int64_t tz, float& minimum, float& maximum) {
+    TileInfo& info = tiles_[size_t(tileIndex(tx, ty, tz))];
+    if (info.state.load(std::memory_order_acquire) == kRanged) {
+      minimum = info.minimum, maximum = info.maximum;
+      return true;
+    }
+    uint8_t bound = info.boundState.load(std::memory_order_acquire);
+    if (bound == kUnknown) return tileBoundSlow(tx, ty, tz, minimum, maximum);
+    minimum = info.boundMinimum.load(std::memory_order_relaxed), maximum = info.boundMaximum.load(std::memory_order_relaxed);
+    return bound == kRanged;
+  }
   // The tile's 9^3 values, x fastest (strides 1, 9, 81); valid once prepareTile returned.
   const float* tileValues(int64_t tile) const { return tiled_.get() + tile * kTileValues; }
   // Coarser cells above the bricks for skipping long empty runs in one step: a level-L cell
@@ -120,6 +133,7 @@ class BrickMap {
   static constexpr uint8_t kUnknown = 0, kClaimed = 1, kRanged = 2;
   void recordRange(int64_t bx, int64_t by, int64_t bz);  // and copies the brick into the tiles
   void prepareTileSlow(int64_t tx, int64_t ty, int64_t tz, float& minimum, float& maximum);
+  bool tileBoundSlow(int64_t tx, int64_t ty, int64_t tz, float& minimum, float& maximum);
   // Computes the bricks holding voxels lower..upper (inclusive, clamped to the volume).
   void ensureVoxels(Index3 lower, Index3 upper);
   bool readyVoxels(Index3 lower, Index3 upper) const;
@@ -142,14 +156,12 @@ class BrickMap {
   // Together, so that a ray entering a tile reads one cache line.
   struct TileInfo {
     std::atomic<uint8_t> state{kUnknown};
+    std::atomic<uint8_t> boundState{kUnknown};  // kRanged: bound known; kClaimed: none exists
     float minimum = 0, maximum = 0;
+    std::atomic<float> boundMinimum{0}, boundMaximum{0};  // any thread may publish (the same numbers)
   };
   std::unique_ptr<TileInfo[]> tiles_;
   std::vector<int64_t> offsets_[3];
-  // Per axis and coordinate, the offsets of every slot holding that voxel (its own, the previous
-  // tile's extra layer, the repeats beyond the edge): slots_[axis][slotStart_[axis][v] ..
-  // slotStart_[axis][v + 1]).
-  std::vector<int64_t> slots_[3], slotStart_[3];
   std::unique_ptr<std::atomic<uint8_t>[]> gradientState_;
   std::once_flag gradientOnce_;
   std::unique_ptr<float[]> gradient_;

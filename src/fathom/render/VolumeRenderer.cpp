@@ -413,12 +413,32 @@ class RayTracer {
       }
       float p[3] = {origin_[0] + direction_[0] * t, origin_[1] + direction_[1] * t, origin_[2] + direction_[2] * t};
       const int64_t* tile = walk.tile;
+      // Skipping decides on what is known without computing (the tile's range once prepared,
+      // otherwise the field's bound: empty space far from any structure is never computed);
+      // sampling needs the tile prepared.
       float low[kMaxChannels], high[kMaxChannels];
-      for (int c = 0; c < channels; ++c) frame_.maps[c]->prepareTile(tile[0], tile[1], tile[2], low[c], high[c]);
-      if (frame_.skipping && canSkipRanges<mode>(best, [&](int c, float& l, float& h) {
-            l = low[c], h = high[c];
-            return true;
-          })) {
+      bool prepared = true;
+      for (int c = 0; c < channels; ++c)
+        if (!frame_.skipping || !frame_.maps[c]->tileBound(tile[0], tile[1], tile[2], low[c], high[c])) {
+          frame_.maps[c]->prepareTile(tile[0], tile[1], tile[2], low[c], high[c]);
+        } else {
+          prepared = false;
+        }
+      auto skippable = [&] {
+        return frame_.skipping && canSkipRanges<mode>(best, [&](int c, float& l, float& h) {
+                 l = low[c], h = high[c];
+                 return true;
+               });
+      };
+      bool skip = skippable();
+      if (!skip && !prepared) {
+        // The bound was too loose: with the tile's own range the decision is the one every
+        // evaluation mode makes, so their images stay identical.
+        for (int c = 0; c < channels; ++c) frame_.maps[c]->prepareTile(tile[0], tile[1], tile[2], low[c], high[c]);
+        prepared = true;
+        skip = skippable();
+      }
+      if (skip) {
         // Whole empty bricks, then whole empty macro cells (64^3, 128^3, ... voxels) in one step,
         // seams between their bricks included: an empty ray crosses a handful of regions.
         double skipTo = exit;
@@ -472,6 +492,9 @@ class RayTracer {
           continue;
         }
       }
+      // Sampling after all (an iso ray resuming inside a region it skipped): the values are needed.
+      if (!prepared)
+        for (int c = 0; c < channels; ++c) frame_.maps[c]->prepareTile(tile[0], tile[1], tile[2], low[c], high[c]);
       int64_t tileIndex = frame_.maps[0]->tileIndex(tile[0], tile[1], tile[2]);
       for (int axis = 0; axis < 3; ++axis) tileOrigin4_[axis] = float(tile[axis] * BrickMap::kTile);
       for (int c = 0; c < channels; ++c) {

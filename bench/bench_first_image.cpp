@@ -1,0 +1,131 @@
+// How soon the first picture comes after a parameter change (a fixed workload, not Google
+// Benchmark's loop). The chain median 3^3 -> gaussian -> laplacian_sharpen on the render
+// benchmark's 256^3 volume, rendered 512x512 in dvr with shading: once with bench_render's
+// translucent table, once with opaque surfaces. For each evaluation mode a session renders once (cold), then the gaussian's sigma
+// changes (1.5 -> 1.8: the median stays cached, gaussian and sharpen must be recomputed) and the
+// time to the next image is measured; then again with a quarter-resolution preview first, as an
+// interactive view shows while a slider moves. "reconstruct" is reconstruct-then-render: the whole
+// chain's output, then the render. Usage: bench_first_image [--threads T] [--repeat R]; prints
+// text and one JSON line; times are medians over R sessions.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "BenchVolume.h"
+#include "fathom/core/Parallel.h"
+#include "fathom/pipeline/Session.h"
+#include "fathom/render/VolumeRenderer.h"
+
+using namespace fathom;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+double secondsSince(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
+
+double median(std::vector<double> values) {
+  std::sort(values.begin(), values.end());
+  return values[values.size() / 2];
+}
+
+struct Timings {
+  double cold = 0, edit = 0, preview = 0;
+  double editTouched = 0;  // fraction of the volume the edited image's rays touched
+};
+
+// The render benchmark's translucent table, and opaque surfaces (the shell stops every ray that
+// meets it, as a CT skull does).
+const std::vector<std::array<double, 2>> kTranslucent{{0, 0}, {40, 0}, {255, 0.3}};
+const std::vector<std::array<double, 2>> kOpaque{{0, 0}, {40, 0}, {120, 1}};
+
+Timings measure(const std::shared_ptr<const Volume>& volume, EvaluationMode mode,
+                const std::vector<std::array<double, 2>>& opacity) {
+  TransferFunction transferFunction;
+  transferFunction.steps = {{"median", {{"size", 3.0}}}, {"gaussian", {{"sigma", 1.5}}},
+                            {"laplacian_sharpen", {{"strength", 0.5}}}};
+  SessionOptions options;
+  options.mode = mode;
+  if (const char* brick = std::getenv("FATHOM_BRICK")) options.brickSize = std::atoi(brick);
+  Session session(volume, transferFunction, options);
+  ColoringSettings coloring;
+  coloring.colormap = "viridis";
+  coloring.range = std::array<double, 2>{0, 255};
+  coloring.opacityPoints = opacity;
+  RenderSettings settings;
+  settings.view.width = settings.view.height = 512;
+  auto image = [&](int previewFactor, RenderStats* stats) {
+    // A new renderer per edit: the processed field is a new object after every edit.
+    VolumeRenderer renderer({RenderChannel{session.field(0), coloring, std::nullopt}});
+    return previewFactor > 1 ? renderer.renderPreview(settings, previewFactor, stats) : renderer.render(settings, stats);
+  };
+  Timings timings;
+  auto start = Clock::now();
+  image(1, nullptr);
+  timings.cold = secondsSince(start);
+
+  session.setStepParameter(1, "sigma", 1.8);
+  start = Clock::now();
+  RenderStats stats;
+  image(1, &stats);
+  timings.edit = secondsSince(start);
+  timings.editTouched = double(stats.touchedVoxels) / double(stats.totalVoxels);
+
+  session.setStepParameter(1, "sigma", 2.1);
+  start = Clock::now();
+  image(4, nullptr);
+  timings.preview = secondsSince(start);
+  return timings;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::optional<ThreadLimit> limit;
+  int repeat = 3;
+  for (int index = 1; index + 1 < argc; index += 2) {
+    if (std::strcmp(argv[index], "--threads") == 0) limit.emplace(std::atoi(argv[index + 1]));
+    else if (std::strcmp(argv[index], "--repeat") == 0) repeat = std::max(1, std::atoi(argv[index + 1]));
+  }
+  Grid grid;
+  grid.dims = {bench::kVolumeSize, bench::kVolumeSize, bench::kVolumeSize};
+  auto volume = std::make_shared<Volume>(grid, 1, VoxelType::U8);
+  auto values = bench::makeBenchVolume();
+  std::copy(values->begin(), values->end(), volume->channel(0).begin());
+
+  nlohmann::json results;
+  const std::pair<const char*, EvaluationMode> modes[] = {{"reconstruct", EvaluationMode::Reconstruct},
+                                                          {"integrated", EvaluationMode::Integrated},
+                                                          {"hybrid", EvaluationMode::Hybrid}};
+  std::printf("threads %d, 256^3, median 3 -> gaussian -> laplacian_sharpen, 512x512 dvr, medians of %d sessions\n",
+              threadCount(), repeat);
+  for (const auto& [table, opacity] : {std::pair{"translucent", &kTranslucent}, std::pair{"opaque", &kOpaque}}) {
+    std::printf("%s (opacity points", table);
+    for (const auto& point : *opacity) std::printf(" %g:%g", point[0], point[1]);
+    std::printf(")\n%-12s %10s %12s %16s %10s\n", "mode", "cold s", "after edit s", "preview (1/4) s", "touched");
+    nlohmann::json& rows = results[table];
+    for (const auto& [name, mode] : modes) {
+      std::vector<double> cold, edit, preview, touched;
+      for (int run = 0; run < repeat; ++run) {
+        Timings timings = measure(volume, mode, *opacity);
+        cold.push_back(timings.cold), edit.push_back(timings.edit), preview.push_back(timings.preview);
+        touched.push_back(timings.editTouched);
+      }
+      rows[name] = {{"cold_s", median(cold)}, {"edit_s", median(edit)}, {"preview_s", median(preview)},
+                    {"touched", median(touched)}};
+      std::printf("%-12s %10.3f %12.3f %16.3f %9.0f%%\n", name, median(cold), median(edit), median(preview),
+                  100 * median(touched));
+    }
+    double baseline = rows["reconstruct"]["edit_s"];
+    rows["ratio_edit"] = baseline / double(rows["integrated"]["edit_s"]);
+    rows["ratio_preview"] = baseline / double(rows["integrated"]["preview_s"]);
+    std::printf("first image after the edit, reconstruct-then-render / integrated: %.2fx (with a 1/4 preview: %.2fx)\n",
+                double(rows["ratio_edit"]), double(rows["ratio_preview"]));
+  }
+  std::printf("%s\n", results.dump().c_str());
+}
