@@ -31,7 +31,7 @@ struct RenderArgs {
   std::optional<double> azimuth, elevation, zoom, gradientThreshold, sampleDistance, opacityScale, fieldOfView;
   std::vector<double> isoValues, range;
   std::optional<int> channel;
-  bool stats = false, force = false;
+  bool stats = false, force = false, indexAxes = false;
   int turntable = 0;
   int jpegQuality = 90;
 };
@@ -89,6 +89,7 @@ int runRender(const RenderArgs& args) {
   if (!args.isoValues.empty()) settings.isoValues = args.isoValues;
   if (args.gradientThreshold) settings.gradientThreshold = *args.gradientThreshold;
   if (args.sampleDistance) settings.sampleDistance = *args.sampleDistance;
+  if (args.indexAxes) settings.orientation = false;
   if (settings.mode == "iso" && settings.isoValues.empty())
     throw ParameterError("render: --mode iso needs --iso V[,V...] (or iso_values in the document's render section)");
 
@@ -198,6 +199,8 @@ void addRenderCommand(CLI::App& app, Action& action) {
   command->add_option("--turntable", args->turntable, "write N frames around the volume (OUT_000.png ...)")
       ->check(CLI::NonNegativeNumber);
   command->add_option("--jpeg-quality", args->jpegQuality, "JPEG quality 1..100 (default 90)")->check(CLI::Range(1, 100));
+  command->add_flag("--index-axes", args->indexAxes,
+                    "show the voxel index axes as stored, ignoring the file's orientation (direction cosines)");
   command->add_flag("--stats", args->stats, "print timings and work counts as JSON");
   command->add_flag("--force", args->force, "overwrite existing images");
   command->callback([args, &action] { action = [args] { return runRender(*args); }; });

@@ -54,6 +54,9 @@ struct RenderSettings {
   // Half-spaces kept: a*x + b*y + c*z + d >= 0 with (x, y, z) in index units.
   std::vector<std::array<double, 4>> clipPlanes;
   double attenuation = 0.05;  // attenuated_mip: extinction per unit of normalized intensity and smallest spacing
+  // Orient the volume by its direction cosines (the scanner's or patient's axes, +z up), as the
+  // file says; false: index axes x, y, z as stored.
+  bool orientation = true;
 };
 
 }  // namespace fathom

@@ -165,7 +165,7 @@ RenderSettings readRenderSettings(const json& value, const std::string& jsonPath
   requireObject(value, jsonPath);
   rejectUnknownKeys(value,
                     {"mode", "view", "sample_distance", "background", "iso_values", "gradient_threshold", "jitter",
-                     "crop", "clip_planes", "attenuation"},
+                     "crop", "clip_planes", "attenuation", "orientation"},
                     jsonPath);
   RenderSettings settings;
   auto path = [&](const char* key) { return jsonPath + "/" + key; };
@@ -212,6 +212,7 @@ RenderSettings readRenderSettings(const json& value, const std::string& jsonPath
     settings.gradientThreshold =
         atLeast(number(value["gradient_threshold"], path("gradient_threshold")), 0, path("gradient_threshold"));
   if (value.contains("jitter")) settings.jitter = boolean(value["jitter"], path("jitter"));
+  if (value.contains("orientation")) settings.orientation = boolean(value["orientation"], path("orientation"));
   if (value.contains("crop")) {
     auto crop = numbers<6>(value["crop"], path("crop"));
     for (int axis = 0; axis < 3; ++axis)
@@ -266,6 +267,7 @@ json toJson(const RenderSettings& settings) {
   if (!settings.isoValues.empty()) out["iso_values"] = settings.isoValues;
   if (settings.gradientThreshold) out["gradient_threshold"] = *settings.gradientThreshold;
   out["jitter"] = settings.jitter;
+  out["orientation"] = settings.orientation;
   if (settings.crop) out["crop"] = *settings.crop;
   if (!settings.clipPlanes.empty()) out["clip_planes"] = settings.clipPlanes;
   out["attenuation"] = settings.attenuation;

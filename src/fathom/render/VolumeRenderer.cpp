@@ -90,7 +90,8 @@ struct FrameSetup {
   Mode mode;
   int width, height;
   const Camera* camera;
-  Vec3 spacing, center;  // index = physical / spacing + center
+  Vec3 spacing, center;  // index = toVolume(physical) / spacing + center
+  double toVolume[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};  // world axes -> the volume's axes (inverse direction)
   float step;            // sample distance, physical
   double inverseStep;
   float ratio;           // step / reference distance (the smallest spacing)
@@ -139,6 +140,13 @@ class RayTracer {
   void trace(int px, int py, float out[4]) {
     out[0] = out[1] = out[2] = out[3] = 0;
     Ray ray = frame_.camera->ray(px + 0.5, py + 0.5);
+    const double* m = frame_.toVolume;
+    ray.origin = {m[0] * ray.origin.x + m[1] * ray.origin.y + m[2] * ray.origin.z,
+                  m[3] * ray.origin.x + m[4] * ray.origin.y + m[5] * ray.origin.z,
+                  m[6] * ray.origin.x + m[7] * ray.origin.y + m[8] * ray.origin.z};
+    ray.direction = {m[0] * ray.direction.x + m[1] * ray.direction.y + m[2] * ray.direction.z,
+                     m[3] * ray.direction.x + m[4] * ray.direction.y + m[5] * ray.direction.z,
+                     m[6] * ray.direction.x + m[7] * ray.direction.y + m[8] * ray.direction.z};
     double origin[3], direction[3];
     for (int axis = 0; axis < 3; ++axis) {
       origin[axis] = ray.origin[axis] / frame_.spacing[axis] + frame_.center[axis];
@@ -554,7 +562,8 @@ class RayTracer {
           }
           if (weight <= 0) continue;
           sampleAlpha = 1 - transmittance;
-          float scale = (1 - alpha) * sampleAlpha / weight;
+          // One channel: sampleAlpha == weight, so no division.
+          float scale = fixedChannels == 1 ? 1 - alpha : (1 - alpha) * sampleAlpha / weight;
           for (int i = 0; i < 3; ++i) color[i] += scale * sampleColor[i];
           alpha += (1 - alpha) * sampleAlpha;
           if (alpha >= kOpaque) goto finished;
@@ -731,6 +740,20 @@ Image VolumeRenderer::render(const RenderSettings& settings, RenderStats* stats,
     }
   }
   frame.clipPlanes = settings.clipPlanes;
+  if (settings.orientation && grid.hasOrientation()) {
+    // The inverse of the direction cosines (columns: each index axis in world coordinates); they
+    // are orthonormal in practice, the inverse keeps sheared ones right too.
+    const auto& d = grid.direction;
+    double determinant = d[0] * (d[4] * d[8] - d[5] * d[7]) - d[1] * (d[3] * d[8] - d[5] * d[6]) + d[2] * (d[3] * d[7] - d[4] * d[6]);
+    if (std::fabs(determinant) > 1e-9) {
+      const double inverse[9] = {(d[4] * d[8] - d[5] * d[7]) / determinant, (d[2] * d[7] - d[1] * d[8]) / determinant,
+                                 (d[1] * d[5] - d[2] * d[4]) / determinant, (d[5] * d[6] - d[3] * d[8]) / determinant,
+                                 (d[0] * d[8] - d[2] * d[6]) / determinant, (d[2] * d[3] - d[0] * d[5]) / determinant,
+                                 (d[3] * d[7] - d[4] * d[6]) / determinant, (d[1] * d[6] - d[0] * d[7]) / determinant,
+                                 (d[0] * d[4] - d[1] * d[3]) / determinant};
+      std::copy(inverse, inverse + 9, frame.toVolume);
+    }
+  }
   double smallest = std::min({grid.spacing.x, grid.spacing.y, grid.spacing.z});
   if (!(settings.sampleDistance > 0)) throw ParameterError("sample distance must be > 0");
   frame.step = float(settings.sampleDistance * smallest);
