@@ -34,6 +34,7 @@ INSTANTIATE_TEST_SUITE_P(
                       SeamCase{"window", {{"low", 0.2}, {"high", 0.6}}},
                       SeamCase{"threshold", {{"low", 0.3}, {"high", 0.6}}},
                       SeamCase{"equalize", {{"bins", 64.0}}},
+                      SeamCase{"depth_normalize", {{"smoothing", 3.0}}},
                       SeamCase{"gaussian", {{"sigma", 1.5}}},
                       SeamCase{"gaussian", {{"sigma_x", 0.6}, {"sigma_y", 2.2}, {"sigma_z", 1.0}}},
                       SeamCase{"mean", {{"size", 5.0}}},

@@ -77,7 +77,7 @@ TEST(ParameterRejection, ValidParametersAndDefaultsAreAccepted) {
 TEST(Catalog, ListsEveryOperationOnceWithItsSpecs) {
   std::vector<std::string> expected{"intensity_map", "window", "threshold", "equalize", "gaussian",
                                     "mean", "median", "laplacian_sharpen", "unsharp", "gradient_magnitude",
-                                    "diffusion", "dilate", "erode"};
+                                    "diffusion", "dilate", "erode", "depth_normalize"};
   std::vector<std::string> names;
   for (const auto* info : allOperations()) {
     names.push_back(info->name);

@@ -69,8 +69,9 @@ int expectBoundsHold(const std::vector<TransferStep>& steps, const std::string& 
 TEST(Bound, HoldsForEveryOperation) {
   for (const std::string& op : test::allOperationNames()) {
     int bounded = expectBoundsHold({sampleStep(op)}, op);
-    // Equalize needs its whole input to know its table, so it cannot bound; every other step can.
-    if (op == "equalize") EXPECT_EQ(bounded, 0);
+    // Equalize and depth_normalize depend on their whole input, so they do not bound; every other
+    // step can.
+    if (op == "equalize" || op == "depth_normalize") EXPECT_EQ(bounded, 0);
     else EXPECT_GT(bounded, 0) << op;
   }
 }

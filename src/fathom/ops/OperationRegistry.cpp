@@ -3,6 +3,7 @@
 #include <functional>
 
 #include "fathom/core/Error.h"
+#include "fathom/ops/DepthNormalize.h"
 #include "fathom/ops/Diffusion.h"
 #include "fathom/ops/Dilate.h"
 #include "fathom/ops/Equalize.h"
@@ -58,6 +59,7 @@ const std::vector<Entry>& catalog() {
       entry<Diffusion>(),
       entry<Dilate>(),
       entry<Erode>(),
+      entry<DepthNormalize>(),
   };
   return entries;
 }
