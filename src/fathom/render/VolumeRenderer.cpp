@@ -229,24 +229,22 @@ class RayTracer {
     walk.next[axis] = faceAfter(axis, walk.tile[axis]);
   }
 
-  // The brick (the field's, 32^3 typically; level 0) or the BrickMap macro cell of 2^level bricks
-  // per axis around a skippable tile: the region whose samples read only its voxels, as
-  // regionExit's for tiles (seams inside a macro cell read only its bricks); -1 when p is outside it.
-  double cellRegionExit(const float p[3], double t, int level, int64_t cell[3]) const {
+  // The brick (the field's, 32^3 typically; level 0) or the BrickMap macro cell `cell` of 2^level
+  // bricks per axis around a skippable tile: the ray's parameter where it leaves the region whose
+  // samples read only the cell's voxels (its last voxel layer, read together with the next cell's,
+  // excluded; seams inside a macro cell read only its bricks); -1 when p is not in that region.
+  double cellRegionExit(const float p[3], double t, int level, const int64_t cell[3]) const {
     const float size = float(frame_.brickSize << level);
-    const float inverseSize = 1.f / size;  // a power of two: exact
     const Index3& counts = level == 0 ? frame_.brickCounts : frame_.macroCounts[size_t(level - 1)];
     double exit = tFar_;
     for (int axis = 0; axis < 3; ++axis) {
-      int64_t count = counts[axis];
-      int64_t b = std::clamp<int64_t>(int64_t(std::floor(p[axis] * inverseSize)), 0, count - 1);
+      const int64_t b = cell[axis], count = counts[axis];
       float low = b == 0 ? -1e30f : float(b) * size;
       float high = b == count - 1 ? 1e30f : float(b + 1) * size - 1.f;
       if (p[axis] > high || p[axis] < low) return -1;
       double d = direction_[axis];
       if (d > 0) exit = std::min(exit, (double(high) - origin_[axis]) * inverseDirection_[axis]);
       if (d < 0) exit = std::min(exit, (double(low) - origin_[axis]) * inverseDirection_[axis]);
-      cell[axis] = b;
     }
     return std::max(exit, t);
   }
@@ -450,15 +448,15 @@ class RayTracer {
         // Whole empty bricks, then whole empty macro cells (64^3, 128^3, ... voxels) in one step,
         // seams between their bricks included: an empty ray crosses a handful of regions.
         double skipTo = exit;
-        // Most skippable tiles sit in bricks that are not: look at the tile's brick before working
-        // out the ray's way through it.
         const int tileShift = frame_.brickShift - 3;
         const int64_t brick[3] = {tile[0] >> tileShift, tile[1] >> tileShift, tile[2] >> tileShift};
-        const int firstLevel = canSkipCell<mode>(0, brick, best) ? 0 : frame_.macroLevels + 1;
-        for (int level = firstLevel; level <= frame_.macroLevels; ++level) {
-          int64_t cell[3];
+        // Cells are nested (level L's cell holds the brick's >> L), so each level costs its range
+        // check first and the ray's way through it only when it is skippable.
+        for (int level = 0; level <= frame_.macroLevels; ++level) {
+          const int64_t cell[3] = {brick[0] >> level, brick[1] >> level, brick[2] >> level};
+          if (!canSkipCell<mode>(level, cell, best)) break;
           double cellExit = cellRegionExit(p, t, level, cell);
-          if (cellExit < 0 || !canSkipCell<mode>(level, cell, best)) break;
+          if (cellExit < 0) break;
           skipTo = std::max(skipTo, cellExit);
         }
         if (skipTo > tFar_) break;
