@@ -36,6 +36,14 @@ IntensityTable::IntensityTable(std::vector<Point> points) : points_(std::move(po
       // ever moves forward.
       cellSegment_[cell] = uint32_t(segment > 0 ? segment - 1 : 0);
     }
+    const double step = span / double(points_.size() - 1);
+    uniform_ = true;
+    for (size_t index = 0; index < points_.size() && uniform_; ++index)
+      uniform_ = std::fabs(points_[index][0] - (points_.front()[0] + step * double(index))) <= 1e-9 * span;
+    if (uniform_) {
+      uniformScale_ = 1.0 / step;
+      for (const Point& point : points_) ins_.push_back(point[0]), outs_.push_back(point[1]);
+    }
   }
 }
 
@@ -149,6 +157,27 @@ void IntensityTable::applyLarge(const float* __restrict input, float* __restrict
   }
 }
 
+void IntensityTable::applyUniform(const float* __restrict input, float* __restrict output, int64_t count) const {
+  const double first = points_.front()[0], last = points_.back()[0];
+  const double firstLevel = points_.front()[1], lastLevel = points_.back()[1];
+  const int64_t lastSegment = int64_t(points_.size()) - 2;
+  const double* ins = ins_.data();
+  const double* outs = outs_.data();
+  const double* slopes = slopes_.data();
+  for (int64_t index = 0; index < count; ++index) {
+    const double value = input[index];
+    const double clamped = std::min(std::max(value, first), last);
+    int64_t segment = std::min<int64_t>(int64_t((clamped - first) * uniformScale_), lastSegment);
+    // The computed segment may be one off where rounding meets a breakpoint.
+    segment += (segment < lastSegment) & (ins[segment + 1] <= clamped);
+    segment -= (segment > 0) & (ins[segment] > clamped);
+    double mapped = outs[segment] + (clamped - ins[segment]) * slopes[segment];
+    mapped = value < first ? firstLevel : mapped;
+    mapped = value >= last ? lastLevel : mapped;
+    output[index] = value != value ? input[index] : float(mapped);  // NaN stays NaN
+  }
+}
+
 void IntensityTable::applyRow(const float* input, float* output, int64_t count) const {
   const size_t size = points_.size();
   if (size == 2) {
@@ -164,7 +193,8 @@ void IntensityTable::applyRow(const float* input, float* output, int64_t count) 
       for (int64_t index = 0; index < count; ++index) output[index] = apply(input[index]);
       return;
     }
-    applyLarge(input, output, count);
+    if (uniform_) applyUniform(input, output, count);
+    else applyLarge(input, output, count);
     return;
   }
   if (size <= 5) applySmall<4>(input, output, count);

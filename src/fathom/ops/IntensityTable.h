@@ -48,13 +48,19 @@ class IntensityTable {
   size_t segmentOf(double value) const;
   template <int capacity>
   void applySmall(const float* input, float* output, int64_t count) const;
-  void applyLarge(const float* input, float* output, int64_t count) const;  // index i with in[i] <= value < in[i+1], for value inside
+  void applyLarge(const float* input, float* output, int64_t count) const;
+  void applyUniform(const float* input, float* output, int64_t count) const;  // index i with in[i] <= value < in[i+1], for value inside
   std::vector<Point> points_;
   std::vector<double> slopes_;  // slope of segment i (0 for a jump)
   // Uniform grid over [in.front, in.back] giving the first segment a cell can start in, so that
   // tables with thousands of breakpoints (equalize) still cost O(1) per value.
   std::vector<uint32_t> cellSegment_;
   double cellScale_ = 0;
+  // Equally spaced breakpoints (equalize's bin centers): the segment is computed, then corrected
+  // by one either way, without branches; columns of the table for gathers.
+  bool uniform_ = false;
+  double uniformScale_ = 0;
+  std::vector<double> ins_, outs_;
 };
 
 }  // namespace fathom
