@@ -553,7 +553,8 @@ class RayTracer {
               shade(rgb, g, towardsEye_, frame_.lighting[c]);
             }
             if constexpr (mode == Mode::Dvr)
-              for (int i = 0; i < 3; ++i) previousColor[c][i] = rgb[i];
+              if (lookups[c].depths)
+                for (int i = 0; i < 3; ++i) previousColor[c][i] = rgb[i];
             transmittance *= 1 - a;
             weight += a;
             for (int i = 0; i < 3; ++i) sampleColor[i] += a * rgb[i];
