@@ -1,13 +1,13 @@
 #pragma once
 // What the renderer knows about one field's bricks: which it has ensured, which rays touched in
 // the current frame, each computed brick's value range (for empty-space skipping), and a copy of
-// the computed values laid out in 8x8x8 tiles: a ray's 2x2x2 neighborhoods then share cache lines
-// along every axis, not only along x (about 1.5x faster on volumes larger than the caches).
-// Any voxel is found by adding three per-axis offsets from small tables, so no tile needs a halo. A brick's
-// range becomes known only once the brick is computed, so in lazy (integrated) evaluation the
-// map never forces computation; it learns as rays go and helps the rest of the frame and every
-// later frame. Thread-safe: states are atomics, ranges are published by the one thread that
-// claimed the brick.
+// the computed values laid out in 8x8x8 tiles stored as 9x9x9 (each with the next tile's first
+// voxel layer): a ray samples a tile at constant offsets, and its 2x2x2 neighborhoods share
+// cache lines along every axis, not only along x. Any voxel's own slot is also found by adding
+// three per-axis offsets from small tables (FieldAccessor, for positions anywhere). A brick's
+// range becomes known once the brick is computed, a tile's once its 9^3 voxels are; before that
+// the field may bound them (Field::bound) without computing. Thread-safe: states are atomics,
+// ranges are published by the one thread that claimed the brick or tile.
 #include <atomic>
 #include <cstdint>
 #include <memory>
@@ -49,6 +49,7 @@ class BrickMap {
   // the far edges), so every sample whose position clamps into the tile reads only that tile's
   // storage, at constant offsets from one base: no per-sample tables, no seams.
   static constexpr int64_t kTile = 8;
+  static constexpr int kTileShift = 3;  // log2(kTile)
   static constexpr int64_t kStored = kTile + 1;
   static constexpr int64_t kTileValues = kStored * kStored * kStored;
   Index3 tileCounts() const { return tileCounts_; }
@@ -58,7 +59,7 @@ class BrickMap {
   // entering a tile, so the cheap case (tile already prepared) is an atomic load.
   [[gnu::always_inline]] void prepareTile(int64_t tx, int64_t ty, int64_t tz, float& minimum, float& maximum) {
     int64_t tile = tileIndex(tx, ty, tz);
-    int shift = brickShift_ - 3;
+    int shift = brickShift_ - kTileShift;
     markTouched(brickIndex(tx >> shift, ty >> shift, tz >> shift));
     const TileInfo& info = tiles_[size_t(tile)];
     if (info.state.load(std::memory_order_acquire) == kRanged) {

@@ -1,7 +1,8 @@
 #pragma once
-// A per-thread (per-tile) reader of one field for the ray caster: it remembers the brick it last
-// made sure of, so Field::ensure is called once per brick a ray enters, not once per sample, and
-// it samples with precomputed strides and clamped, branch-free trilinear interpolation.
+// A per-thread (per-tile) reader of one field for the ray caster at arbitrary positions (the
+// iso-surface refinement and hit shading; the march itself samples tile by tile): it remembers
+// the brick it last made sure of, so Field::ensure is called once per brick, not once per sample,
+// and it samples with precomputed strides and clamped, branch-free trilinear interpolation.
 // Positions are continuous index coordinates (voxel centers at integers); values beyond the edge
 // repeat the edge voxel (clamp to edge, as everywhere in fathom).
 #include <algorithm>

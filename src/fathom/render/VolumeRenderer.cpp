@@ -448,7 +448,7 @@ class RayTracer {
         // Whole empty bricks, then whole empty macro cells (64^3, 128^3, ... voxels) in one step,
         // seams between their bricks included: an empty ray crosses a handful of regions.
         double skipTo = exit;
-        const int tileShift = frame_.brickShift - 3;
+        const int tileShift = frame_.brickShift - BrickMap::kTileShift;
         const int64_t brick[3] = {tile[0] >> tileShift, tile[1] >> tileShift, tile[2] >> tileShift};
         // Cells are nested (level L's cell holds the brick's >> L), so each level costs its range
         // check first and the ray's way through it only when it is skippable.
@@ -471,8 +471,8 @@ class RayTracer {
           k = next;
           if constexpr (mode == Mode::Dvr) {
             // Every value in skipped regions has one cumulative depth (no surface interval lies in
-            // their ranges, and successive regions share their face voxels): the step into them is
-            // counted at the next sample.
+            // their ranges, and successive regions share their face voxels): the step from the last
+            // sample into them is composited here.
             for (int c = 0; c < channels; ++c)
               if (lookups[c].depths) {
                 const float depth = lookups[c].depths[lookups[c].index(low[c])];
