@@ -45,11 +45,11 @@ class IntensityTable {
   static IntensityTable compose(const IntensityTable& first, const IntensityTable& second);
 
  private:
-  size_t segmentOf(double value) const;
+  size_t segmentOf(double value) const;  // index i with in[i] <= value < in[i+1], for value inside
   template <int capacity>
   void applySmall(const float* input, float* output, int64_t count) const;
   void applyLarge(const float* input, float* output, int64_t count) const;
-  void applyUniform(const float* input, float* output, int64_t count) const;  // index i with in[i] <= value < in[i+1], for value inside
+  void applyUniform(const float* input, float* output, int64_t count) const;
   std::vector<Point> points_;
   std::vector<double> slopes_;  // slope of segment i (0 for a jump)
   // Uniform grid over [in.front, in.back] giving the first segment a cell can start in, so that

@@ -56,9 +56,9 @@ class Operation {
 
   // Conservative bounds of the output where every input value compute() reads lies in [low, high]
   // (finite, low <= high), so the engine can prove a region uninteresting (all transparent, say)
-  // without computing it. Pointwise steps answer through their table (equalize only once
-  // prepared); smoothing and order filters keep [low, high]; others that cannot say return
-  // unbounded(). Overrides may be exact in real arithmetic: the engine widens the final bound by a
+  // without computing it. Pointwise steps answer through their table (not those whose table
+  // depends on their whole input, such as equalize); smoothing and order filters keep [low, high];
+  // others that cannot say return unbounded(). Overrides may be exact in real arithmetic: the engine widens the final bound by a
   // margin for float rounding.
   virtual ValueBound outputBound(ValueBound input) const {
     if (isPointwise() && !needsWholeInput()) return intensityTable().bound(input);

@@ -24,27 +24,27 @@ Engine::Engine(std::shared_ptr<const Volume> volume, EngineOptions options)
 void Engine::setMemoryBudget(uint64_t bytes) { cache_.setBudget(bytes ? bytes : defaultMemoryBudget()); }
 
 bool Engine::sourceBound(int channel, const Box& box, ValueBound& bound) {
-  std::shared_ptr<SourceBricks> bricks;
+  std::shared_ptr<SourceCells> cells;
   {
     std::lock_guard lock(mutex_);
-    auto& entry = sourceBricks_[channel];
-    if (!entry) entry = std::make_shared<SourceBricks>();
-    bricks = entry;
+    auto& entry = sourceCells_[channel];
+    if (!entry) entry = std::make_shared<SourceCells>();
+    cells = entry;
   }
   const Grid& grid = volume_->grid();
   // Ranges per 8^3 cell (not per cache brick): bounds are only as tight as these cells are small.
   constexpr int64_t size = 8;
-  std::call_once(bricks->once, [&] {
+  std::call_once(cells->once, [&] {
     const Index3 dims = grid.dims;
-    bricks->counts = {(dims.x + size - 1) / size, (dims.y + size - 1) / size, (dims.z + size - 1) / size};
-    const int64_t count = bricks->counts.product();
-    bricks->minimum.assign(size_t(count), 0.f);
-    bricks->maximum.assign(size_t(count), 0.f);
+    cells->counts = {(dims.x + size - 1) / size, (dims.y + size - 1) / size, (dims.z + size - 1) / size};
+    const int64_t count = cells->counts.product();
+    cells->minimum.assign(size_t(count), 0.f);
+    cells->maximum.assign(size_t(count), 0.f);
     auto values = volume_->channel(channel);
     parallelFor(0, count, 1, [&](int64_t begin, int64_t end) {
-      for (int64_t brick = begin; brick < end; ++brick) {
-        Index3 b{brick % bricks->counts.x, (brick / bricks->counts.x) % bricks->counts.y,
-                 brick / (bricks->counts.x * bricks->counts.y)};
+      for (int64_t cell = begin; cell < end; ++cell) {
+        Index3 b{cell % cells->counts.x, (cell / cells->counts.x) % cells->counts.y,
+                 cell / (cells->counts.x * cells->counts.y)};
         Index3 lower{b.x * size, b.y * size, b.z * size};
         Box area = Box{lower, lower + Index3{size, size, size}}.intersected(grid.bounds());
         float low = std::numeric_limits<float>::infinity(), high = -low;
@@ -58,8 +58,8 @@ bool Engine::sourceBound(int channel, const Box& box, ValueBound& bound) {
               high = std::max(high, row[x]);
             }
           }
-        bricks->minimum[size_t(brick)] = finite ? low : std::numeric_limits<float>::quiet_NaN();
-        bricks->maximum[size_t(brick)] = finite ? high : std::numeric_limits<float>::quiet_NaN();
+        cells->minimum[size_t(cell)] = finite ? low : std::numeric_limits<float>::quiet_NaN();
+        cells->maximum[size_t(cell)] = finite ? high : std::numeric_limits<float>::quiet_NaN();
       }
     });
   });
@@ -69,10 +69,10 @@ bool Engine::sourceBound(int channel, const Box& box, ValueBound& bound) {
   for (int64_t bz = area.lower.z / size; bz <= (area.upper.z - 1) / size; ++bz)
     for (int64_t by = area.lower.y / size; by <= (area.upper.y - 1) / size; ++by)
       for (int64_t bx = area.lower.x / size; bx <= (area.upper.x - 1) / size; ++bx) {
-        size_t brick = size_t((bz * bricks->counts.y + by) * bricks->counts.x + bx);
-        if (std::isnan(bricks->minimum[brick])) return false;
-        bound.low = std::min(bound.low, double(bricks->minimum[brick]));
-        bound.high = std::max(bound.high, double(bricks->maximum[brick]));
+        size_t cell = size_t((bz * cells->counts.y + by) * cells->counts.x + bx);
+        if (std::isnan(cells->minimum[cell])) return false;
+        bound.low = std::min(bound.low, double(cells->minimum[cell]));
+        bound.high = std::max(bound.high, double(cells->maximum[cell]));
       }
   return true;
 }

@@ -61,12 +61,12 @@ class Engine {
 
   mutable std::mutex mutex_;  // guards the maps below (never held while computing)
   std::map<int, SourceInfo> sources_;
-  struct SourceBricks {
+  struct SourceCells {
     std::once_flag once;
     Index3 counts;
     std::vector<float> minimum, maximum;  // per 8^3 cell; NaN: the cell holds a non-finite value
   };
-  std::map<int, std::shared_ptr<SourceBricks>> sourceBricks_;
+  std::map<int, std::shared_ptr<SourceCells>> sourceCells_;
   std::map<uint64_t, std::shared_ptr<StepCounters>> counters_;
   struct Materialized {
     std::shared_ptr<const std::vector<float>> values;
