@@ -108,8 +108,8 @@ AutoTransferFunction buildAutoTransferFunction(const ScaleIsovalues& scale, cons
     layer.high = bandHigh;
     layer.color = layerColor(index, count);
     // Surface layers: each crossing of a boundary shows its layer's opacity however thick the
-    // boundary is, and plateaus whose values fall inside an interval stay clear (their gradient
-    // is small). Outer (lower-valued) surfaces are translucent, fainter the farther out, so the
+    // boundary is, and plateaus whose values fall inside an interval stay clear (the depth comes
+    // from the values a ray crosses, and a plateau's barely change). Outer (lower-valued) surfaces are translucent, fainter the farther out, so the
     // innermost one (bone, in CT) shows through the skin in front of it.
     layer.surface = true;
     const size_t outward = count - 1 - index;  // 0: the innermost layer
