@@ -59,10 +59,13 @@ Timings measure(const std::shared_ptr<const Volume>& volume, EvaluationMode mode
   coloring.opacityPoints = opacity;
   RenderSettings settings;
   settings.view.width = settings.view.height = 512;
+  // One renderer for the session, as an interactive view keeps it: after each edit it starts over
+  // on the session's new field and keeps its buffers.
+  std::optional<VolumeRenderer> renderer;
   auto image = [&](int previewFactor, RenderStats* stats) {
-    // A new renderer per edit: the processed field is a new object after every edit.
-    VolumeRenderer renderer({RenderChannel{session.field(0), coloring, std::nullopt}});
-    return previewFactor > 1 ? renderer.renderPreview(settings, previewFactor, stats) : renderer.render(settings, stats);
+    if (!renderer) renderer.emplace(std::vector<RenderChannel>{{session.field(0), coloring, std::nullopt}});
+    else renderer->replaceField(0, session.field(0));
+    return previewFactor > 1 ? renderer->renderPreview(settings, previewFactor, stats) : renderer->render(settings, stats);
   };
   Timings timings;
   auto start = Clock::now();

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "RenderTestSupport.h"
+#include "fathom/core/Error.h"
 #include "fathom/pipeline/EvaluationMode.h"
 #include "fathom/render/ImageCompare.h"
 #include "fathom/render/RenderScene.h"
@@ -102,6 +103,44 @@ TEST(RenderEngine, EmptySpaceIsProvenEmptyWithoutComputingIt) {
   // The sphere's bricks and their neighbors: 64 of the 216 bricks at most.
   EXPECT_LT(double(integrated.steps.back().voxelsComputed), 0.3 * voxels);
   EXPECT_LE(compareImages(full, lazy).maxChannelDifference, 1);
+}
+
+}  // namespace
+}  // namespace fathom
+
+namespace fathom {
+namespace {
+
+// After an edit the renderer starts over on the new field but keeps its buffers: the picture is
+// the one a new renderer makes, with nothing of the old field left in it (its skipping knowledge,
+// tiles, gradients or color range).
+TEST(RenderEngine, ReplacingTheFieldGivesTheNewFieldsPicture) {
+  for (const char* renderMode : {"dvr", "mip", "iso"}) {
+    SessionOptions options;
+    options.mode = EvaluationMode::Integrated;
+    RenderScene scene = makeRenderScene(blobs(), chain(), options);
+    scene.settings.mode = renderMode;
+    scene.settings.isoValues = {400};
+    scene.settings.view.width = scene.settings.view.height = 96;
+    VolumeRenderer renderer(scene.channels);
+    Image before = renderer.render(scene.settings);
+    scene.session->setStepParameter(1, "sigma", 3.0);
+    renderer.replaceField(0, scene.session->field(0));
+    Image after = renderer.render(scene.settings);
+    std::vector<RenderChannel> fresh = scene.channels;
+    fresh[0].field = scene.session->field(0);
+    VolumeRenderer reference(fresh);
+    EXPECT_EQ(compareImages(after, reference.render(scene.settings)).maxChannelDifference, 0) << renderMode;
+    EXPECT_GT(compareImages(before, after).maxChannelDifference, 8) << renderMode << ": the edit changed nothing";
+  }
+  // Another grid is refused.
+  SessionOptions options;
+  RenderScene scene = makeRenderScene(blobs(), chain(), options);
+  VolumeRenderer renderer(scene.channels);
+  Grid other;
+  other.dims = {8, 8, 8};
+  EXPECT_THROW(renderer.replaceField(0, std::make_shared<DenseField>(other, std::make_shared<std::vector<float>>(512, 0.f))),
+               ParameterError);
 }
 
 }  // namespace

@@ -14,7 +14,7 @@
 
 namespace fathom {
 
-BrickMap::BrickMap(Field& field) : field_(field), brickSize_(field.brickSize()) {
+BrickMap::BrickMap(Field& field) : field_(&field), brickSize_(field.brickSize()) {
   if (brickSize_ <= 0 || !std::has_single_bit(unsigned(brickSize_)))
     throw Error("field brick size " + std::to_string(brickSize_) + " is not a power of two");
   brickShift_ = std::countr_zero(unsigned(brickSize_));
@@ -66,9 +66,34 @@ BrickMap::BrickMap(Field& field) : field_(field), brickSize_(field.brickSize()) 
   }
 }
 
+void BrickMap::reset(Field& field) {
+  const Grid& now = field_->grid();
+  if (!(field.grid().dims == now.dims) || !(field.grid().spacing == now.spacing) || field.brickSize() != brickSize_)
+    throw Error("renderer: a replacement field must have the same grid and brick size");
+  field_ = &field;
+  for (int64_t brick = 0; brick < brickCount(); ++brick) state_[size_t(brick)].store(kUnknown), touched_[size_t(brick)].store(0);
+  for (int64_t tile = 0; tile < tileCounts_.product(); ++tile) {
+    tiles_[size_t(tile)].state.store(kUnknown);
+    tiles_[size_t(tile)].boundState.store(kUnknown);
+    gradientState_[size_t(tile)].store(kUnknown);
+  }
+  Index3 below = counts_;
+  for (size_t level = 0; level < macros_.size(); ++level) {
+    const Index3 counts = macroCounts_[level];
+    for (int64_t cz = 0; cz < counts.z; ++cz)
+      for (int64_t cy = 0; cy < counts.y; ++cy)
+        for (int64_t cx = 0; cx < counts.x; ++cx) {
+          int64_t children = std::min<int64_t>(2, below.x - 2 * cx) * std::min<int64_t>(2, below.y - 2 * cy) *
+                             std::min<int64_t>(2, below.z - 2 * cz);
+          macros_[level].pending[size_t((cz * counts.y + cy) * counts.x + cx)].store(int(children) + 1);
+        }
+    below = counts;
+  }
+}
+
 Box BrickMap::brickBox(int64_t bx, int64_t by, int64_t bz) const {
   Index3 lower{bx * brickSize_, by * brickSize_, bz * brickSize_};
-  return Box{lower, lower + Index3{brickSize_, brickSize_, brickSize_}}.intersected(field_.grid().bounds());
+  return Box{lower, lower + Index3{brickSize_, brickSize_, brickSize_}}.intersected(field_->grid().bounds());
 }
 
 void BrickMap::ensure(int64_t bx, int64_t by, int64_t bz) {
@@ -81,7 +106,7 @@ void BrickMap::ensure(int64_t bx, int64_t by, int64_t bz) {
     uint8_t expected = kUnknown;
     if (state.compare_exchange_strong(expected, kClaimed, std::memory_order_acq_rel)) {
       try {
-        field_.ensure(brickBox(bx, by, bz));
+        field_->ensure(brickBox(bx, by, bz));
       } catch (...) {
         state.store(kUnknown, std::memory_order_release);
         throw;
@@ -97,9 +122,9 @@ void BrickMap::ensure(int64_t bx, int64_t by, int64_t bz) {
 
 void BrickMap::recordRange(int64_t bx, int64_t by, int64_t bz) {
   Box box = brickBox(bx, by, bz);
-  const Grid& grid = field_.grid();
+  const Grid& grid = field_->grid();
   const Index3 dims = grid.dims;
-  const float* values = field_.values().data();
+  const float* values = field_->values().data();
   constexpr float infinity = std::numeric_limits<float>::infinity();
   float low = infinity, high = -infinity;
   for (int64_t z = box.lower.z; z < box.upper.z; ++z)
@@ -156,8 +181,8 @@ void BrickMap::recordRange(int64_t bx, int64_t by, int64_t bz) {
 
 bool BrickMap::tileBoundSlow(int64_t tx, int64_t ty, int64_t tz, float& minimum, float& maximum) {
   Box box = Box{{tx * kTile, ty * kTile, tz * kTile}, {tx * kTile + kStored, ty * kTile + kStored, tz * kTile + kStored}}
-                .intersected(field_.grid().bounds());
-  bool known = field_.bound(box, minimum, maximum);
+                .intersected(field_->grid().bounds());
+  bool known = field_->bound(box, minimum, maximum);
   // Publishes (the same numbers whichever thread gets there first); "none" is remembered too.
   TileInfo& info = tiles_[size_t(tileIndex(tx, ty, tz))];
   uint8_t expected = kUnknown;
@@ -170,7 +195,7 @@ bool BrickMap::tileBoundSlow(int64_t tx, int64_t ty, int64_t tz, float& minimum,
 }
 
 void BrickMap::ensureVoxels(Index3 lower, Index3 upper) {
-  const Index3 dims = field_.grid().dims;
+  const Index3 dims = field_->grid().dims;
   for (int axis = 0; axis < 3; ++axis) {
     lower[axis] = std::clamp<int64_t>(lower[axis], 0, dims[axis] - 1) >> brickShift_;
     upper[axis] = std::clamp<int64_t>(upper[axis], 0, dims[axis] - 1) >> brickShift_;
@@ -182,7 +207,7 @@ void BrickMap::ensureVoxels(Index3 lower, Index3 upper) {
 }
 
 bool BrickMap::readyVoxels(Index3 lower, Index3 upper) const {
-  const Index3 dims = field_.grid().dims;
+  const Index3 dims = field_->grid().dims;
   for (int axis = 0; axis < 3; ++axis) {
     lower[axis] = std::clamp<int64_t>(lower[axis], 0, dims[axis] - 1) >> brickShift_;
     upper[axis] = std::clamp<int64_t>(upper[axis], 0, dims[axis] - 1) >> brickShift_;
@@ -244,7 +269,7 @@ bool BrickMap::learnComputed() {
     for (int64_t brick = begin; brick < end; ++brick) {
       int64_t bx = brick % counts_.x, by = (brick / counts_.x) % counts_.y, bz = brick / (counts_.x * counts_.y);
       if (state_[size_t(brick)].load(std::memory_order_acquire) == kRanged) continue;
-      if (!field_.isComputed({bx, by, bz})) {
+      if (!field_->isComputed({bx, by, bz})) {
         all.store(false, std::memory_order_relaxed);
         continue;
       }
@@ -275,7 +300,7 @@ bool BrickMap::makeGradientTile(int64_t tx, int64_t ty, int64_t tz, bool force) 
   };
   uint8_t current = state.load(std::memory_order_acquire);
   if (current != kUnknown) return waitIfForced();
-  const Index3 dims = field_.grid().dims;
+  const Index3 dims = field_->grid().dims;
   // The 9^3 stored voxels and their one-voxel neighborhood must be in computed bricks.
   Index3 lower{tx * kTile - 1, ty * kTile - 1, tz * kTile - 1};
   Index3 upper{tx * kTile + kTile + 1, ty * kTile + kTile + 1, tz * kTile + kTile + 1};
@@ -285,7 +310,7 @@ bool BrickMap::makeGradientTile(int64_t tx, int64_t ty, int64_t tz, bool force) 
   if (!state.compare_exchange_strong(expected, kClaimed, std::memory_order_acq_rel)) return waitIfForced();
   float* out = const_cast<float*>(tileGradients(tileIndex(tx, ty, tz)));
   const float* values = tiled_.get();
-  const Grid& grid = field_.grid();
+  const Grid& grid = field_->grid();
   const float inverseTwoSpacing[3] = {float(0.5 / grid.spacing.x), float(0.5 / grid.spacing.y), float(0.5 / grid.spacing.z)};
   const int64_t* ox = offsets_[0].data();
   const int64_t* oy = offsets_[1].data();

@@ -24,7 +24,12 @@ class BrickMap {
  public:
   explicit BrickMap(Field& field);
 
-  Field& field() const { return field_; }
+  Field& field() const { return *field_; }
+  // Starts over on another field of the same grid and brick size (after an edit of the chain):
+  // nothing is known any more, but the tile copy and gradient tiles keep their memory, so an
+  // interactive session does not fault hundreds of megabytes in again for every edit. Not while
+  // a frame renders. Throws Error when the grid or brick size differ.
+  void reset(Field& field);
   int brickSize() const { return brickSize_; }
   int brickShift() const { return brickShift_; }
   Index3 counts() const { return counts_; }
@@ -146,7 +151,7 @@ class BrickMap {
     std::unique_ptr<float[]> minimum, maximum;
   };
 
-  Field& field_;
+  Field* field_;
   int brickSize_, brickShift_;
   Index3 counts_;
   std::unique_ptr<std::atomic<uint8_t>[]> state_;

@@ -2,8 +2,8 @@
 // The CPU ray caster. One renderer holds one or more channels (a field and its coloring each),
 // all on the same grid, and renders them composited in one pass. It keeps what it learned about
 // the fields' bricks (which are computed, their value ranges) between frames, so a turntable or
-// an interactive session skips empty space better with every frame; make a new renderer when the
-// fields change.
+// an interactive session skips empty space better with every frame; after an edit of the chain,
+// replaceField() starts a channel over on the new field and keeps the renderer's memory.
 //
 // Modes: dvr (front-to-back compositing, early termination at opacity 0.99), mip, minip, average,
 // attenuated_mip, iso (first crossing of any iso-value, refined, shaded), boundary (opacity from
@@ -57,6 +57,11 @@ class VolumeRenderer {
   // Renders at 1/factor of the size and scales it up: the first, fast image while a user drags.
   Image renderPreview(const RenderSettings& settings, int factor = 4, RenderStats* stats = nullptr,
                       const std::atomic<bool>* cancel = nullptr);
+
+  // Renders channel `index` from another field of the same grid (the session's field after an
+  // edit), forgetting what was learned about the old one but keeping its buffers. Not while a
+  // frame renders. Throws ParameterError for another grid or brick size.
+  void replaceField(int index, std::shared_ptr<Field> field);
 
   int channelCount() const { return int(channels_.size()); }
   // The intensity range channel `index`'s colormap spans (resolved once: the coloring's range, the
