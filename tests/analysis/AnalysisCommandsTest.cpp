@@ -2,11 +2,14 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <cmath>
 #include <fstream>
 
 #include "SyntheticVolumes.h"
 #include "fathom/io/VolumeIO.h"
 #include "fathom/pipeline/TransferFunction.h"
+#include "fathom/render/Image.h"
 
 namespace fathom {
 namespace {
@@ -124,6 +127,37 @@ TEST(AutotfCommand, WritesAValidDocumentAroundTheIsovalues) {
   ASSERT_EQ(test::runFathom("autotf '" + path.string() + "' -o '" + tf.string() + "' --peaks 1 --force", &out, &err), 0) << err;
   EXPECT_EQ(readTransferFunction(tf).coloring["layers"].size(), 1u);
   EXPECT_EQ(test::runFathom("autotf '" + path.string() + "' -o '" + tf.string() + "' --peaks 40 --force", &out, &err), 2);
+}
+
+// The check on the CT head: autotf, then render, with no number chosen by hand. The
+// picture must show the surfaces (enough of it is not background) and both the skin (the
+// skin-toned layer: warm pixels) and the bone (the bone-white layer: bright, neutral pixels) as
+// separate surfaces, not one of them hiding the other.
+TEST(AutotfCommand, RenderingTheCtHeadShowsSkinAndBone) {
+  FATHOM_REQUIRE_SHARED(head, "vtk-headsq-quarter/quarter.nhdr");
+  auto directory = test::temporaryDirectory("autotf-head");
+  auto tf = directory / "head.json", picture = directory / "head.png";
+  std::string out, err;
+  ASSERT_EQ(test::runFathom("autotf '" + head.string() + "' -o '" + tf.string() + "'", &out, &err), 0) << err;
+  ASSERT_EQ(test::runFathom("render '" + head.string() + "' --tf '" + tf.string() + "' --size 200x200 -o '" +
+                                picture.string() + "'",
+                            &out, &err),
+            0)
+      << err;
+  Image image = readPng(picture);
+  int64_t foreground = 0, warm = 0, bright = 0;
+  for (int y = 0; y < image.height; ++y)
+    for (int x = 0; x < image.width; ++x) {
+      const uint8_t* p = image.pixel(x, y);
+      double r = p[0] / 255.0, g = p[1] / 255.0, b = p[2] / 255.0;
+      if (std::max({r, g, b}) > 0.05) ++foreground;
+      if (r - b > 0.15 && r > 0.35) ++warm;                          // skin tone, shaded
+      if (std::fabs(r - b) < 0.08 && (r + g + b) / 3 > 0.55) ++bright;  // bone white, lit
+    }
+  const double pixels = double(image.width) * image.height;
+  EXPECT_GT(foreground / pixels, 0.2);
+  EXPECT_GT(warm / pixels, 0.02) << "no skin";
+  EXPECT_GT(bright / pixels, 0.005) << "no bone";
 }
 
 }  // namespace
