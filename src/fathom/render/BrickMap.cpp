@@ -48,17 +48,11 @@ BrickMap::BrickMap(Field& field) : field_(&field), brickSize_(field.brickSize())
     macro.pending = std::make_unique<std::atomic<int>[]>(cells);
     macro.minimum = std::make_unique<float[]>(cells);
     macro.maximum = std::make_unique<float[]>(cells);
-    for (int64_t cz = 0; cz < counts.z; ++cz)
-      for (int64_t cy = 0; cy < counts.y; ++cy)
-        for (int64_t cx = 0; cx < counts.x; ++cx) {
-          int64_t children = std::min<int64_t>(2, below.x - 2 * cx) * std::min<int64_t>(2, below.y - 2 * cy) *
-                             std::min<int64_t>(2, below.z - 2 * cz);
-          macro.pending[size_t((cz * counts.y + cy) * counts.x + cx)].store(int(children) + 1);  // + 1: reaches 0 only once ranged
-        }
     macroCounts_.push_back(counts);
     macros_.push_back(std::move(macro));
     below = counts;
   }
+  resetMacroCells();
   for (int axis = 0; axis < 3; ++axis) {
     offsets_[axis].resize(size_t(dims[axis]));
     for (int64_t v = 0; v < dims[axis]; ++v)
@@ -77,6 +71,10 @@ void BrickMap::reset(Field& field) {
     tiles_[size_t(tile)].boundState.store(kUnknown);
     gradientState_[size_t(tile)].store(kUnknown);
   }
+  resetMacroCells();
+}
+
+void BrickMap::resetMacroCells() {
   Index3 below = counts_;
   for (size_t level = 0; level < macros_.size(); ++level) {
     const Index3 counts = macroCounts_[level];
@@ -85,6 +83,7 @@ void BrickMap::reset(Field& field) {
         for (int64_t cx = 0; cx < counts.x; ++cx) {
           int64_t children = std::min<int64_t>(2, below.x - 2 * cx) * std::min<int64_t>(2, below.y - 2 * cy) *
                              std::min<int64_t>(2, below.z - 2 * cz);
+          // + 1: reaches 0 only once ranged
           macros_[level].pending[size_t((cz * counts.y + cy) * counts.x + cx)].store(int(children) + 1);
         }
     below = counts;

@@ -140,6 +140,7 @@ class BrickMap {
   void recordRange(int64_t bx, int64_t by, int64_t bz);  // and copies the brick into the tiles
   void prepareTileSlow(int64_t tx, int64_t ty, int64_t tz, float& minimum, float& maximum);
   bool tileBoundSlow(int64_t tx, int64_t ty, int64_t tz, float& minimum, float& maximum);
+  void resetMacroCells();  // every cell waits for all its children again
   // Computes the bricks holding voxels lower..upper (inclusive, clamped to the volume).
   void ensureVoxels(Index3 lower, Index3 upper);
   bool readyVoxels(Index3 lower, Index3 upper) const;
