@@ -193,7 +193,7 @@ bool BrickMap::tileBoundSlow(int64_t tx, int64_t ty, int64_t tz, float& minimum,
   return known;
 }
 
-void BrickMap::ensureVoxels(Index3 lower, Index3 upper) {
+bool BrickMap::voxelsReady(Index3 lower, Index3 upper, bool compute) {
   const Index3 dims = field_->grid().dims;
   for (int axis = 0; axis < 3; ++axis) {
     lower[axis] = std::clamp<int64_t>(lower[axis], 0, dims[axis] - 1) >> brickShift_;
@@ -202,24 +202,15 @@ void BrickMap::ensureVoxels(Index3 lower, Index3 upper) {
   for (int64_t bz = lower.z; bz <= upper.z; ++bz)
     for (int64_t by = lower.y; by <= upper.y; ++by)
       for (int64_t bx = lower.x; bx <= upper.x; ++bx)
-        if (!ready(brickIndex(bx, by, bz))) ensure(bx, by, bz);
-}
-
-bool BrickMap::readyVoxels(Index3 lower, Index3 upper) const {
-  const Index3 dims = field_->grid().dims;
-  for (int axis = 0; axis < 3; ++axis) {
-    lower[axis] = std::clamp<int64_t>(lower[axis], 0, dims[axis] - 1) >> brickShift_;
-    upper[axis] = std::clamp<int64_t>(upper[axis], 0, dims[axis] - 1) >> brickShift_;
-  }
-  for (int64_t bz = lower.z; bz <= upper.z; ++bz)
-    for (int64_t by = lower.y; by <= upper.y; ++by)
-      for (int64_t bx = lower.x; bx <= upper.x; ++bx)
-        if (!ready(brickIndex(bx, by, bz))) return false;
+        if (!ready(brickIndex(bx, by, bz))) {
+          if (!compute) return false;
+          ensure(bx, by, bz);
+        }
   return true;
 }
 
 void BrickMap::prepareTileSlow(int64_t tx, int64_t ty, int64_t tz, float& minimum, float& maximum) {
-  ensureVoxels({tx * kTile, ty * kTile, tz * kTile}, {tx * kTile + kTile, ty * kTile + kTile, tz * kTile + kTile});
+  voxelsReady({tx * kTile, ty * kTile, tz * kTile}, {tx * kTile + kTile, ty * kTile + kTile, tz * kTile + kTile}, true);
   const float* values = tileValues(tileIndex(tx, ty, tz));
   constexpr float infinity = std::numeric_limits<float>::infinity();
   float low = infinity, high = -infinity;
@@ -303,8 +294,7 @@ bool BrickMap::makeGradientTile(int64_t tx, int64_t ty, int64_t tz, bool force) 
   // The 9^3 stored voxels and their one-voxel neighborhood must be in computed bricks.
   Index3 lower{tx * kTile - 1, ty * kTile - 1, tz * kTile - 1};
   Index3 upper{tx * kTile + kTile + 1, ty * kTile + kTile + 1, tz * kTile + kTile + 1};
-  if (force) ensureVoxels(lower, upper);
-  else if (!readyVoxels(lower, upper)) return false;
+  if (!voxelsReady(lower, upper, force)) return false;
   uint8_t expected = kUnknown;
   if (!state.compare_exchange_strong(expected, kClaimed, std::memory_order_acq_rel)) return waitIfForced();
   float* out = const_cast<float*>(tileGradients(tileIndex(tx, ty, tz)));

@@ -141,9 +141,9 @@ class BrickMap {
   void prepareTileSlow(int64_t tx, int64_t ty, int64_t tz, float& minimum, float& maximum);
   bool tileBoundSlow(int64_t tx, int64_t ty, int64_t tz, float& minimum, float& maximum);
   void resetMacroCells();  // every cell waits for all its children again
-  // Computes the bricks holding voxels lower..upper (inclusive, clamped to the volume).
-  void ensureVoxels(Index3 lower, Index3 upper);
-  bool readyVoxels(Index3 lower, Index3 upper) const;
+  // Whether the bricks holding voxels lower..upper (inclusive, clamped to the volume) are
+  // computed; with `compute`, computes the missing ones first (and returns true).
+  bool voxelsReady(Index3 lower, Index3 upper, bool compute);
   // A child (a brick at level 1) of the level-`level` cell holding (cx, cy, cz) at that level's
   // grid became ranged; ranges the cell when it was the last one, and so on upwards.
   void childRanged(int level, int64_t cx, int64_t cy, int64_t cz);
