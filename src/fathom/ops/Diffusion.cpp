@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "fathom/core/Parallel.h"
+#include "fathom/ops/RowPadding.h"
 #include "fathom/ops/Scratch.h"
 
 namespace fathom {
@@ -97,8 +98,7 @@ void diffuseSlice(const float* below, const float* here, const float* above, con
     const int64_t rowSouth = std::max(y - 1, sourceXY.lower.y) - sourceXY.lower.y;
     const int64_t rowNorth = std::min(y + 1, sourceXY.upper.y - 1) - sourceXY.lower.y;
     const float* hereRow = here + row * sourceWidth;
-    for (int64_t i = 0; i < groups * lanes + 2; ++i)
-      padded[i] = hereRow[std::clamp<int64_t>(shift - 1 + i, 0, sourceWidth - 1)];
+    detail::padRow(hereRow, sourceWidth, shift - 1, groups * lanes + 2, padded);
     const float* neighbors[4] = {here + rowSouth * sourceWidth + shift, here + rowNorth * sourceWidth + shift,
                                  below + row * sourceWidth + shift, above + row * sourceWidth + shift};
     float* result = target + (y - targetXY.lower.y) * width;

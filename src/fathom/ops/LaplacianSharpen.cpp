@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "fathom/core/Parallel.h"
+#include "fathom/ops/RowPadding.h"
 
 namespace fathom {
 
@@ -45,11 +46,8 @@ void LaplacianSharpen::compute(const ConstBlock& input, const Block& output) con
     std::vector<float> padded(size_t(width + 2));
     for (int64_t z = z0; z < z1; ++z)
       for (int64_t y = out.lower.y; y < out.upper.y; ++y) {
-        // The row with one clamped voxel either side: a copy and two edge values, not a clamp per voxel.
-        const float* row = &input.at(out.lower.x, y, z);
-        std::copy(row, row + width, padded.begin() + 1);
-        padded[0] = out.lower.x > in.lower.x ? row[-1] : row[0];
-        padded[size_t(width + 1)] = out.upper.x < in.upper.x ? row[width] : row[width - 1];
+        // The row with one clamped voxel either side.
+        detail::padRow(&input.at(in.lower.x, y, z), in.size().x, out.lower.x - 1 - in.lower.x, width + 2, padded.data());
         sharpenRow(padded.data() + 1, &input.at(out.lower.x, std::max(y - 1, in.lower.y), z),
                    &input.at(out.lower.x, std::min(y + 1, in.upper.y - 1), z),
                    &input.at(out.lower.x, y, std::max(z - 1, in.lower.z)),

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "fathom/core/Parallel.h"
+#include "fathom/ops/RowPadding.h"
 #include "fathom/ops/Scratch.h"
 #include "fathom/volume/Block.h"
 
@@ -48,13 +49,7 @@ void separablePasses(const ConstBlock& input, const Block& output, Index3 radius
         for (const int64_t last = std::min(z + radius.z, in.upper.z - 1); next <= last; ++next) {
           for (int64_t y = in.lower.y; y < in.upper.y; ++y) {
             const float* row = &input.at(in.lower.x, y, next);
-            // Clamped to the source box: the inside copied, the edge voxels repeated either side.
-            const int64_t start = out.lower.x - radius.x, paddedWidth = width + 2 * radius.x;
-            const int64_t inside0 = std::clamp(in.lower.x - start, int64_t(0), paddedWidth);
-            const int64_t inside1 = std::clamp(in.upper.x - start, inside0, paddedWidth);
-            std::fill(padded, padded + inside0, row[0]);
-            std::copy(row + (start + inside0 - in.lower.x), row + (start + inside1 - in.lower.x), padded + inside0);
-            std::fill(padded + inside1, padded + paddedWidth, row[in.upper.x - 1 - in.lower.x]);
+            padRow(row, in.size().x, out.lower.x - radius.x - in.lower.x, width + 2 * radius.x, padded);
             for (int64_t d = 0; d <= 2 * radius.x; ++d) taps[size_t(d)] = padded + d;
             kernelX(taps.data(), passX + (y - in.lower.y) * width, width);
           }

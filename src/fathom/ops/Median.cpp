@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "fathom/core/Parallel.h"
+#include "fathom/ops/RowPadding.h"
 #include "fathom/ops/Scratch.h"
 
 namespace fathom {
@@ -140,8 +141,7 @@ void Median::computeGroups(const ConstBlock& input, const Block& output) const {
           for (int64_t y = in.lower.y; y < in.upper.y; ++y) {
             const float* row = &input.at(in.lower.x, y, next);
             float* padded = target + (y - in.lower.y) * paddedWidth;
-            for (int64_t i = 0; i < paddedWidth; ++i)
-              padded[i] = row[std::clamp(out.lower.x - half + i, in.lower.x, in.upper.x - 1) - in.lower.x];
+            detail::padRow(row, in.size().x, out.lower.x - half - in.lower.x, paddedWidth, padded);
           }
         }
         for (int64_t y = out.lower.y; y < out.upper.y; ++y) {
