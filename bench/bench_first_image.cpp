@@ -51,7 +51,6 @@ Timings measure(const std::shared_ptr<const Volume>& volume, EvaluationMode mode
                             {"laplacian_sharpen", {{"strength", 0.5}}}};
   SessionOptions options;
   options.mode = mode;
-  if (const char* brick = std::getenv("FATHOM_BRICK")) options.brickSize = std::atoi(brick);
   Session session(volume, transferFunction, options);
   ColoringSettings coloring;
   coloring.colormap = "viridis";

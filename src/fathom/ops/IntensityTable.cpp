@@ -40,10 +40,7 @@ IntensityTable::IntensityTable(std::vector<Point> points) : points_(std::move(po
     uniform_ = true;
     for (size_t index = 0; index < points_.size() && uniform_; ++index)
       uniform_ = std::fabs(points_[index][0] - (points_.front()[0] + step * double(index))) <= 1e-9 * span;
-    if (uniform_) {
-      uniformScale_ = 1.0 / step;
-      for (const Point& point : points_) ins_.push_back(point[0]), outs_.push_back(point[1]);
-    }
+    if (uniform_) uniformScale_ = 1.0 / step;
   }
 }
 
@@ -161,17 +158,16 @@ void IntensityTable::applyUniform(const float* __restrict input, float* __restri
   const double first = points_.front()[0], last = points_.back()[0];
   const double firstLevel = points_.front()[1], lastLevel = points_.back()[1];
   const int64_t lastSegment = int64_t(points_.size()) - 2;
-  const double* ins = ins_.data();
-  const double* outs = outs_.data();
+  const Point* points = points_.data();
   const double* slopes = slopes_.data();
   for (int64_t index = 0; index < count; ++index) {
     const double value = input[index];
     const double clamped = std::min(std::max(value, first), last);
     int64_t segment = std::min<int64_t>(int64_t((clamped - first) * uniformScale_), lastSegment);
     // The computed segment may be one off where rounding meets a breakpoint.
-    segment += (segment < lastSegment) & (ins[segment + 1] <= clamped);
-    segment -= (segment > 0) & (ins[segment] > clamped);
-    double mapped = outs[segment] + (clamped - ins[segment]) * slopes[segment];
+    segment += (segment < lastSegment) & (points[segment + 1][0] <= clamped);
+    segment -= (segment > 0) & (points[segment][0] > clamped);
+    double mapped = points[segment][1] + (clamped - points[segment][0]) * slopes[segment];
     mapped = value < first ? firstLevel : mapped;
     mapped = value >= last ? lastLevel : mapped;
     output[index] = value != value ? input[index] : float(mapped);  // NaN stays NaN

@@ -57,10 +57,9 @@ class IntensityTable {
   std::vector<uint32_t> cellSegment_;
   double cellScale_ = 0;
   // Equally spaced breakpoints (equalize's bin centers): the segment is computed, then corrected
-  // by one either way, without branches; columns of the table for gathers.
+  // by one either way, without a scan.
   bool uniform_ = false;
   double uniformScale_ = 0;
-  std::vector<double> ins_, outs_;
 };
 
 }  // namespace fathom

@@ -63,7 +63,7 @@ BrickMap::BrickMap(Field& field) : field_(&field), brickSize_(field.brickSize())
 void BrickMap::reset(Field& field) {
   const Grid& now = field_->grid();
   if (!(field.grid().dims == now.dims) || !(field.grid().spacing == now.spacing) || field.brickSize() != brickSize_)
-    throw Error("renderer: a replacement field must have the same grid and brick size");
+    throw ParameterError("a replacement render field must have the channel's grid and brick size");
   field_ = &field;
   for (int64_t brick = 0; brick < brickCount(); ++brick) state_[size_t(brick)].store(kUnknown), touched_[size_t(brick)].store(0);
   for (int64_t tile = 0; tile < tileCounts_.product(); ++tile) {

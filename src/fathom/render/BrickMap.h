@@ -28,7 +28,7 @@ class BrickMap {
   // Starts over on another field of the same grid and brick size (after an edit of the chain):
   // nothing is known any more, but the tile copy and gradient tiles keep their memory, so an
   // interactive session does not fault hundreds of megabytes in again for every edit. Not while
-  // a frame renders. Throws Error when the grid or brick size differ.
+  // a frame renders. Throws ParameterError, changing nothing, when the grid or brick size differ.
   void reset(Field& field);
   int brickSize() const { return brickSize_; }
   int brickShift() const { return brickShift_; }

@@ -681,15 +681,11 @@ void VolumeRenderer::replaceField(int index, std::shared_ptr<Field> field) {
   if (index < 0 || index >= channelCount()) throw ParameterError("render channel " + std::to_string(index) + " does not exist");
   if (!field) throw ParameterError("render channel without a field");
   Channel& old = *channels_[size_t(index)];
-  const Grid& grid = old.input.field->grid();
-  if (!(field->grid().dims == grid.dims) || !(field->grid().spacing == grid.spacing) ||
-      field->brickSize() != old.map->brickSize())
-    throw ParameterError("a replacement render field must have the channel's grid and brick size");
+  old.map->reset(*field);  // checks the grid and brick size first
   auto channel = std::make_unique<Channel>();  // a fresh color range too
   channel->input = old.input;
   channel->input.field = std::move(field);
   channel->map = std::move(old.map);
-  channel->map->reset(*channel->input.field);
   channels_[size_t(index)] = std::move(channel);
 }
 
