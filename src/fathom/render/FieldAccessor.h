@@ -2,7 +2,7 @@
 // A per-thread (per-tile) reader of one field for the ray caster at arbitrary positions (the
 // iso-surface refinement and hit shading; the march itself samples tile by tile): it remembers
 // the brick it last made sure of, so Field::ensure is called once per brick, not once per sample,
-// and it samples with precomputed strides and clamped, branch-free trilinear interpolation.
+// and it samples through the per-axis offset tables with clamped, branch-free trilinear interpolation.
 // Positions are continuous index coordinates (voxel centers at integers); values beyond the edge
 // repeat the edge voxel (clamp to edge, as everywhere in fathom).
 #include <algorithm>
@@ -19,8 +19,6 @@ class FieldAccessor {
   explicit FieldAccessor(BrickMap& map) : map_(map) {
     const Grid& grid = map.field().grid();
     dims_ = grid.dims;
-    strideY_ = grid.dims.x;
-    strideZ_ = grid.dims.x * grid.dims.y;
     for (int axis = 0; axis < 3; ++axis) {
       maxPosition_[axis] = float(dims_[axis] - 1);
       maxBase_[axis] = std::max<int64_t>(dims_[axis] - 2, 0);
@@ -184,7 +182,6 @@ class FieldAccessor {
   BrickMap& map_;
   const float* data_ = nullptr;
   Index3 dims_;
-  int64_t strideY_, strideZ_;
   const int64_t* offsets_[3];
   int64_t upperStep_[3];
   float maxPosition_[3];

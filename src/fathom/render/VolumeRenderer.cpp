@@ -786,7 +786,6 @@ Image VolumeRenderer::render(const RenderSettings& settings, RenderStats* stats,
     if (channels_[index]->input.coloring.visible) visible.push_back(int(index));
   rawTables.reserve(visible.size());
   tables.reserve(visible.size());
-  bool allComputed = true;
   frame.skipping = true;
   for (int index : visible) {
     Channel& channel = *channels_[size_t(index)];
@@ -805,11 +804,10 @@ Image VolumeRenderer::render(const RenderSettings& settings, RenderStats* stats,
     // A step across the whole range within about four voxels is a full-opacity boundary.
     frame.boundaryScale[c] = float(4 * smallest / span);
     frame.opacityScale[c] = float(coloring.opacityScale);
-    allComputed = channel.map->learnComputed() && allComputed;
+    channel.map->learnComputed();  // ranges of bricks the field computed since the last frame
     channel.map->clearTouched();
     if (channel.map->brickSize() != channels_[size_t(visible.front())]->map->brickSize()) frame.skipping = false;
   }
-  (void)allComputed;
   if (frame.channelCount > 0) {
     frame.tileCounts = frame.maps[0]->tileCounts();
     frame.brickCounts = frame.maps[0]->counts();
