@@ -34,7 +34,7 @@ bool Engine::sourceBound(int channel, const Box& box, ValueBound& bound) {
   const Grid& grid = volume_->grid();
   // Ranges per 8^3 cell (not per cache brick): bounds are only as tight as these cells are small.
   constexpr int64_t size = 8;
-  std::call_once(cells->once, [&] {
+  auto computeCells = [&] {
     const Index3 dims = grid.dims;
     cells->counts = {(dims.x + size - 1) / size, (dims.y + size - 1) / size, (dims.z + size - 1) / size};
     const int64_t count = cells->counts.product();
@@ -62,7 +62,10 @@ bool Engine::sourceBound(int channel, const Box& box, ValueBound& bound) {
         cells->maximum[size_t(cell)] = finite ? high : std::numeric_limits<float>::quiet_NaN();
       }
     });
-  });
+  };
+  // Isolated, as prepared() is: a thread waiting for this loop must not take up a task that needs
+  // these cells (it would wait on this once_flag), and a cancelled caller must not cut it short.
+  std::call_once(cells->once, [&] { detail::runIsolated(computeCells); });
   Box area = box.intersected(grid.bounds());
   if (area.empty()) return false;
   bound = {std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
