@@ -5,8 +5,9 @@
 // changes (1.5 -> 1.8: the median stays cached, gaussian and sharpen must be recomputed) and the
 // time to the next image is measured; then again with a quarter-resolution preview first, as an
 // interactive view shows while a slider moves. "reconstruct" is reconstruct-then-render: the whole
-// chain's output, then the render. Usage: bench_first_image [--threads T] [--repeat R]; prints
-// text and one JSON line; times are medians over R sessions.
+// chain's output, then the render. Usage: bench_first_image [--threads T] [--repeat R] [--mode M]
+// (M: one evaluation mode only, for profiling); prints text and one JSON line; times are medians
+// over R sessions.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -77,6 +78,9 @@ Timings measure(const std::shared_ptr<const Volume>& volume, EvaluationMode mode
   image(1, &stats);
   timings.edit = secondsSince(start);
   timings.editTouched = double(stats.touchedVoxels) / double(stats.totalVoxels);
+  if (std::getenv("FATHOM_BENCH_VERBOSE"))
+    std::printf("after the edit: prepare %.3f s, trace %.3f s\n%s\n", stats.prepareSeconds, stats.traceSeconds,
+                toJson(session.stats()).dump().c_str());
 
   session.setStepParameter(1, "sigma", 2.1);
   start = Clock::now();
@@ -90,9 +94,11 @@ Timings measure(const std::shared_ptr<const Volume>& volume, EvaluationMode mode
 int main(int argc, char** argv) {
   std::optional<ThreadLimit> limit;
   int repeat = 3;
+  std::string only;
   for (int index = 1; index + 1 < argc; index += 2) {
     if (std::strcmp(argv[index], "--threads") == 0) limit.emplace(std::atoi(argv[index + 1]));
     else if (std::strcmp(argv[index], "--repeat") == 0) repeat = std::max(1, std::atoi(argv[index + 1]));
+    else if (std::strcmp(argv[index], "--mode") == 0) only = argv[index + 1];
   }
   Grid grid;
   grid.dims = {bench::kVolumeSize, bench::kVolumeSize, bench::kVolumeSize};
@@ -112,6 +118,7 @@ int main(int argc, char** argv) {
     std::printf(")\n%-12s %10s %12s %16s %10s\n", "mode", "cold s", "after edit s", "preview (1/4) s", "touched");
     nlohmann::json& rows = results[table];
     for (const auto& [name, mode] : modes) {
+      if (!only.empty() && only != name) continue;
       std::vector<double> cold, edit, preview, touched;
       for (int run = 0; run < repeat; ++run) {
         Timings timings = measure(volume, mode, *opacity);
@@ -123,6 +130,7 @@ int main(int argc, char** argv) {
       std::printf("%-12s %10.3f %12.3f %16.3f %9.0f%%\n", name, median(cold), median(edit), median(preview),
                   100 * median(touched));
     }
+    if (!only.empty()) continue;
     double baseline = rows["reconstruct"]["edit_s"];
     rows["ratio_edit"] = baseline / double(rows["integrated"]["edit_s"]);
     rows["ratio_preview"] = baseline / double(rows["integrated"]["preview_s"]);

@@ -1,6 +1,10 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <fstream>
+#include <iterator>
+#include <string>
 
 #include "fathom/core/Error.h"
 #include "fathom/core/Memory.h"
@@ -45,6 +49,42 @@ TEST(Statistics, IgnoresNonFiniteValues) {
   Statistics stats = computeStatistics(values, {});
   EXPECT_EQ(stats.nonFiniteCount, 1);
   EXPECT_DOUBLE_EQ(stats.mean, 2);
+}
+
+namespace {
+// A counter of /proc/vmstat, or -1 when it cannot be read.
+int64_t vmstat(const std::string& name) {
+  std::ifstream stream("/proc/vmstat");
+  std::string key;
+  int64_t value = 0;
+  while (stream >> key >> value)
+    if (key == name) return value;
+  return -1;
+}
+}  // namespace
+
+TEST(Memory, LargeBuffersHoldTheirValuesAndUseHugePagesWhereTheKernelAllows) {
+  constexpr size_t count = size_t(16) << 20;  // 64 MiB of floats
+  std::vector<float> source(1000);
+  for (size_t index = 0; index < source.size(); ++index) source[index] = float(index) * 0.5f;
+  auto copy = makeLargeVector(source.data(), source.size());
+  EXPECT_EQ(*copy, source);
+  auto zeros = makeLargeVector(count);
+  ASSERT_EQ(zeros->size(), count);
+  EXPECT_EQ(std::count(zeros->begin(), zeros->end(), 0.0f), int64_t(count));
+
+  std::ifstream mode("/sys/kernel/mm/transparent_hugepage/enabled");
+  std::string modes((std::istreambuf_iterator<char>(mode)), std::istreambuf_iterator<char>());
+  if (modes.find("[never]") != std::string::npos || modes.empty() || vmstat("thp_fault_alloc") < 0)
+    GTEST_SKIP() << "transparent huge pages are off in this kernel";
+  const int64_t allocatedBefore = vmstat("thp_fault_alloc"), fallbackBefore = vmstat("thp_fault_fallback");
+  auto buffer = makeLargeBuffer(count);
+  for (size_t index = 0; index < count; index += 1024) buffer[index] = 1.0f;  // first touch of every page
+  const int64_t allocated = vmstat("thp_fault_alloc") - allocatedBefore;
+  if (allocated == 0 && vmstat("thp_fault_fallback") > fallbackBefore)
+    GTEST_SKIP() << "the kernel had no free huge pages";
+  // 64 MiB holds 31 whole aligned 2 MiB pages at least; another thread may add a few of its own.
+  EXPECT_GE(allocated, 31);
 }
 
 }  // namespace fathom

@@ -1,5 +1,6 @@
 #include "fathom/core/Memory.h"
 
+#include <sys/mman.h>
 #include <unistd.h>
 
 #include <cstdio>
@@ -65,6 +66,36 @@ std::string formatBytes(uint64_t bytes) {
   char text[32];
   std::snprintf(text, sizeof text, unit == 0 ? "%.0f %s" : "%.1f %s", value, units[unit]);
   return text;
+}
+
+void adviseHugePages(void* data, size_t bytes) {
+  constexpr uintptr_t hugePage = uintptr_t(2) << 20;
+  const uintptr_t begin = (reinterpret_cast<uintptr_t>(data) + hugePage - 1) & ~(hugePage - 1);
+  const uintptr_t end = (reinterpret_cast<uintptr_t>(data) + bytes) & ~(hugePage - 1);
+  // A failure (no THP in this kernel) leaves ordinary pages: nothing to report.
+  if (end > begin) (void)madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+}
+
+std::unique_ptr<float[]> makeLargeBuffer(size_t count) {
+  auto buffer = std::make_unique_for_overwrite<float[]>(count);
+  adviseHugePages(buffer.get(), count * sizeof(float));
+  return buffer;
+}
+
+std::shared_ptr<std::vector<float>> makeLargeVector(size_t count) {
+  auto values = std::make_shared<std::vector<float>>();
+  values->reserve(count);
+  adviseHugePages(values->data(), count * sizeof(float));
+  values->resize(count);
+  return values;
+}
+
+std::shared_ptr<std::vector<float>> makeLargeVector(const float* first, size_t count) {
+  auto values = std::make_shared<std::vector<float>>();
+  values->reserve(count);
+  adviseHugePages(values->data(), count * sizeof(float));
+  values->assign(first, first + count);
+  return values;
 }
 
 }  // namespace fathom

@@ -1,6 +1,9 @@
 #pragma once
+#include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <string_view>
+#include <vector>
 
 namespace fathom {
 
@@ -14,6 +17,22 @@ uint64_t checkedProduct(std::initializer_list<uint64_t> factors, std::string_vie
 
 // Throws OutOfMemoryError before an allocation of `bytes` that exceeds the available memory.
 void checkAllocation(uint64_t bytes, std::string_view what);
+
+// Volume-sized buffers. A fresh buffer is faulted in page by page when first written; with 4 KiB
+// pages that is 16384 faults per 64 MiB, and on virtual machines (the benchmark machine included,
+// about 7 us a fault) those cost more than computing a step on the buffer. These ask the kernel to
+// back the buffer with transparent huge pages (2 MiB, 32 faults per 64 MiB) where it allows it
+// ("madvise" or "always" in /sys/kernel/mm/transparent_hugepage/enabled); elsewhere they are
+// plain allocations. Sparse buffers, of which only scattered pages are ever touched, should not
+// use them: a huge page is zeroed whole on its first touch.
+//
+// Advises the whole 2 MiB pages inside [data, data + bytes); call it before the first write.
+void adviseHugePages(void* data, size_t bytes);
+// Uninitialized, like std::make_unique_for_overwrite.
+std::unique_ptr<float[]> makeLargeBuffer(size_t count);
+// Zero-filled, or a copy of [first, first + count).
+std::shared_ptr<std::vector<float>> makeLargeVector(size_t count);
+std::shared_ptr<std::vector<float>> makeLargeVector(const float* first, size_t count);
 
 // "1.5 MiB" and the like.
 std::string formatBytes(uint64_t bytes);

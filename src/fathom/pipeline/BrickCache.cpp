@@ -5,8 +5,9 @@
 namespace fathom {
 
 BrickEntry::BrickEntry(Box box_, std::shared_ptr<StepCounters> counters, std::shared_ptr<std::atomic<int64_t>> cacheBytes)
-    : box(box_), values(size_t(box_.voxelCount())), valid{box_.lower, box_.lower}, counters_(std::move(counters)),
-      cacheBytes_(std::move(cacheBytes)), bytes_(int64_t(values.size() * sizeof(float)) + int64_t(sizeof(BrickEntry))) {
+    : box(box_), values(std::make_unique_for_overwrite<float[]>(size_t(box_.voxelCount()))),
+      valid{box_.lower, box_.lower}, counters_(std::move(counters)), cacheBytes_(std::move(cacheBytes)),
+      bytes_(box_.voxelCount() * int64_t(sizeof(float)) + int64_t(sizeof(BrickEntry))) {
   if (counters_) counters_->bytesHeld.fetch_add(bytes_, std::memory_order_relaxed);
   cacheBytes_->fetch_add(bytes_, std::memory_order_relaxed);
 }
@@ -95,7 +96,7 @@ void BrickCache::evictIfNeeded() {
     std::lock_guard shardLock(shards_[size_t(index)].mutex);
     for (const auto& [key, entry] : shards_[size_t(index)].entries)
       candidates.push_back({entry->lastUse.load(std::memory_order_relaxed), index, key,
-                            int64_t(entry->values.size() * sizeof(float) + sizeof(BrickEntry))});
+                            entry->box.voxelCount() * int64_t(sizeof(float)) + int64_t(sizeof(BrickEntry))});
   }
   std::sort(candidates.begin(), candidates.end(),
             [](const Candidate& a, const Candidate& b) { return a.lastUse < b.lastUse; });

@@ -3,8 +3,8 @@
 // index), under one memory budget, evicted least-recently-used.
 //
 // An entry covers one brick of the grid but may hold only part of it: `valid` is the box computed
-// so far (integrated evaluation asks each step for exactly the region it needs, so a brick at the
-// edge of a request is computed only as far as needed and extended later). Entries are shared
+// so far (integrated evaluation asks each step for exactly the region it needs, plus the caller's
+// hint, so a slice stays cheap and a ray caster, which hints the whole volume, gets whole bricks). Entries are shared
 // pointers: eviction only drops the cache's reference, a thread still copying from an entry keeps
 // it alive. Thread safety: the map is split into shards with one mutex each (held only to find or
 // insert), an entry's contents are guarded by its own shared_mutex, and a complete entry is read
@@ -36,7 +36,7 @@ class BrickEntry {
   BrickEntry& operator=(const BrickEntry&) = delete;
 
   const Box box;               // the brick, clipped to the grid
-  std::vector<float> values;   // over `box`, x fastest; meaningful inside `valid`
+  std::unique_ptr<float[]> values;  // over `box`, x fastest; meaningful inside `valid`
   std::shared_mutex mutex;     // guards `valid` and writes to `values`
   Box valid;                   // computed part (empty at first)
   std::atomic<bool> complete{false};  // valid == box: values never change again, read without locking

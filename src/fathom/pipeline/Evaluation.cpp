@@ -262,7 +262,10 @@ OperationPtr Evaluation::preparedOperation(const ChainStep& step, const std::fun
 std::vector<float> Evaluation::evaluateWholeSoFar(const std::vector<PointwiseStep>& pending) const {
   const Box bounds = grid().bounds();
   checkAllocation(uint64_t(bounds.voxelCount()) * sizeof(float), "a whole intermediate volume");
-  std::vector<float> whole(size_t(bounds.voxelCount()));
+  std::vector<float> whole;
+  whole.reserve(size_t(bounds.voxelCount()));
+  adviseHugePages(whole.data(), size_t(bounds.voxelCount()) * sizeof(float));
+  whole.resize(size_t(bounds.voxelCount()));
   // The plan is still being built: evaluate with the stages so far and `pending` as the tail.
   auto* self = const_cast<Evaluation*>(this);
   std::vector<PointwiseStep> saved = std::move(self->finalMaps_);
@@ -300,7 +303,7 @@ std::shared_ptr<const std::vector<float>> Evaluation::reconstructIsolated(size_t
     if (op->isPointwise()) {
       if (!owned) {
         checkAllocation(uint64_t(count) * sizeof(float), "a reconstructed volume");
-        owned = std::make_shared<std::vector<float>>(current, current + count);
+        owned = makeLargeVector(current, size_t(count));
       }
       float* values = owned->data();
       parallelFor(0, count, 1 << 16, [&](int64_t begin, int64_t end) {
@@ -308,7 +311,7 @@ std::shared_ptr<const std::vector<float>> Evaluation::reconstructIsolated(size_t
       });
     } else {
       checkAllocation(uint64_t(count) * sizeof(float), "a reconstructed volume");
-      auto next = std::make_shared<std::vector<float>>(size_t(count));
+      auto next = makeLargeVector(size_t(count));
       op->compute(ConstBlock{bounds, current}, Block{bounds, next->data()});
       owned = std::move(next);
     }
@@ -360,14 +363,14 @@ void Evaluation::fetch(size_t stageIndex, const Box& region, float* out, const s
     std::shared_ptr<BrickEntry> entry = engine_->cache().acquire({stage.key, brick.first}, brickBox, stage.counters);
     if (entry->complete.load(std::memory_order_acquire)) {
       stage.counters->cacheHits.fetch_add(1, std::memory_order_relaxed);
-      copyBox(entry->values.data(), entry->box, out, region, need);
+      copyBox(entry->values.get(), entry->box, out, region, need);
       return;
     }
     {
       std::shared_lock lock(entry->mutex);
       if (entry->valid.contains(need)) {
         stage.counters->cacheHits.fetch_add(1, std::memory_order_relaxed);
-        copyBox(entry->values.data(), entry->box, out, region, need);
+        copyBox(entry->values.get(), entry->box, out, region, need);
         return;
       }
     }
@@ -385,11 +388,11 @@ void Evaluation::fetch(size_t stageIndex, const Box& region, float* out, const s
       // computation, and the entry must never be marked valid after a cut-short computation.
       detail::runIsolated([&] {
         if (missing == entry->box) {
-          computeStage(stageIndex, missing, entry->values.data(), hints);
+          computeStage(stageIndex, missing, entry->values.get(), hints);
         } else {
           auto computed = std::make_unique_for_overwrite<float[]>(size_t(missing.voxelCount()));
           computeStage(stageIndex, missing, computed.get(), hints);
-          copyBox(computed.get(), missing, entry->values.data(), entry->box, missing);
+          copyBox(computed.get(), missing, entry->values.get(), entry->box, missing);
         }
       });
       entry->valid = target;
@@ -397,7 +400,7 @@ void Evaluation::fetch(size_t stageIndex, const Box& region, float* out, const s
     } else {
       stage.counters->cacheHits.fetch_add(1, std::memory_order_relaxed);
     }
-    copyBox(entry->values.data(), entry->box, out, region, need);
+    copyBox(entry->values.get(), entry->box, out, region, need);
   };
   if (bricks.size() == 1) {
     one(bricks.front());
@@ -485,7 +488,7 @@ std::shared_ptr<const std::vector<float>> Evaluation::evaluateVolume() const {
   if (fullyMaterialized() && finalMaps_.empty() && materialized_) return materialized_;
   const Box bounds = grid().bounds();
   checkAllocation(uint64_t(bounds.voxelCount()) * sizeof(float), "the evaluated volume");
-  auto values = std::make_shared<std::vector<float>>(size_t(bounds.voxelCount()));
+  auto values = makeLargeVector(size_t(bounds.voxelCount()));
   evaluate(bounds, *values, bounds);
   return values;
 }

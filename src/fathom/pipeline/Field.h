@@ -20,6 +20,9 @@ class Field {
   // Edge length of the bricks ensure() works in (a power of two).
   virtual int brickSize() const = 0;
   virtual void ensure(const Box& region) = 0;
+  // The same, told that the caller will probably want `likely` soon (a ray caster: anywhere in
+  // the volume), so that upstream work is done for it in one go, not piece by piece.
+  virtual void ensure(const Box& region, const Box& likely) { ensure(region); }
   // Whether the brick with index `brick` (in brick units) has been computed.
   virtual bool isComputed(Index3 brick) const = 0;
   virtual std::span<const float> values() const = 0;
@@ -38,6 +41,7 @@ class DenseField final : public Field {
   const Grid& grid() const override { return grid_; }
   int brickSize() const override { return brickSize_; }
   void ensure(const Box&) override {}
+  void ensure(const Box&, const Box&) override {}
   bool isComputed(Index3) const override { return true; }
   std::span<const float> values() const override { return *values_; }
 

@@ -18,7 +18,7 @@ LazyField::LazyField(std::shared_ptr<const Evaluation> evaluation)
                   (dims.z + brickSize_ - 1) / brickSize_};
   checkAllocation(uint64_t(dims.product()) * sizeof(float), "the evaluated field");
   valueCount_ = size_t(dims.product());
-  values_ = std::make_unique_for_overwrite<float[]>(valueCount_);
+  values_ = makeLargeBuffer(valueCount_);
   const int64_t count = brickCounts_.product();
   computed_ = std::make_unique<std::atomic<bool>[]>(size_t(count));
   for (int64_t index = 0; index < count; ++index) computed_[size_t(index)].store(false);
@@ -41,12 +41,12 @@ bool LazyField::isComputed(Index3 brick) const {
   return computed_[size_t(brickIndex(brick))].load(std::memory_order_acquire);
 }
 
-void LazyField::ensure(const Box& requested) {
+void LazyField::ensure(const Box& requested, const Box& likely) {
   const Box region = requested.intersected(grid().bounds());
   if (region.empty()) return;
   const int64_t size = brickSize_;
   std::vector<Index3> missing;
-  Box hint{region.lower, region.lower};
+  Box hint = likely.intersected(grid().bounds());
   for (int64_t z = region.lower.z / size; z <= (region.upper.z - 1) / size; ++z)
     for (int64_t y = region.lower.y / size; y <= (region.upper.y - 1) / size; ++y)
       for (int64_t x = region.lower.x / size; x <= (region.upper.x - 1) / size; ++x)

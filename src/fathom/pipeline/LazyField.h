@@ -28,7 +28,10 @@ class LazyField final : public Field {
 
   const Grid& grid() const override;
   int brickSize() const override { return brickSize_; }
-  void ensure(const Box& region) override;
+  void ensure(const Box& region) override { ensure(region, region); }
+  // Upstream steps are computed over `likely` as far as they are computed at all: a brick an
+  // upstream step computes for `region` is computed whole when `likely` covers it.
+  void ensure(const Box& region, const Box& likely) override;
   bool isComputed(Index3 brick) const override;
   std::span<const float> values() const override { return {values_.get(), valueCount_}; }
   bool bound(const Box& region, float& minimum, float& maximum) const override;

@@ -36,7 +36,7 @@ BrickMap::BrickMap(Field& field) : field_(&field), brickSize_(field.brickSize())
   uint64_t voxels = checkedProduct({uint64_t(tiles.x), uint64_t(tiles.y), uint64_t(tiles.z), uint64_t(kTileValues)},
                                    "render copy");
   checkAllocation(voxels * sizeof(float), "the renderer's copy of the field");
-  tiled_ = std::make_unique_for_overwrite<float[]>(size_t(voxels));
+  tiled_ = makeLargeBuffer(size_t(voxels));
   const int64_t tileStride[3] = {kTileValues, kTileValues * tiles.x, kTileValues * tiles.x * tiles.y};
   const int64_t withinStride[3] = {1, kStored, kStored * kStored};
   gradientState_ = std::make_unique<std::atomic<uint8_t>[]>(size_t(tiles.product()));
@@ -105,7 +105,8 @@ void BrickMap::ensure(int64_t bx, int64_t by, int64_t bz) {
     uint8_t expected = kUnknown;
     if (state.compare_exchange_strong(expected, kClaimed, std::memory_order_acq_rel)) {
       try {
-        field_->ensure(brickBox(bx, by, bz));
+        // Rays go on into the neighbors: upstream bricks are computed whole (Field.h).
+        field_->ensure(brickBox(bx, by, bz), field_->grid().bounds());
       } catch (...) {
         state.store(kUnknown, std::memory_order_release);
         throw;
