@@ -4,15 +4,17 @@
 
 namespace fathom {
 
-BrickEntry::BrickEntry(Box box_, std::shared_ptr<StepCounters> counters, std::shared_ptr<std::atomic<int64_t>> cacheBytes)
-    : box(box_), values(std::make_unique_for_overwrite<float[]>(size_t(box_.voxelCount()))),
-      valid{box_.lower, box_.lower}, counters_(std::move(counters)), cacheBytes_(std::move(cacheBytes)),
+BrickEntry::BrickEntry(Box box_, std::shared_ptr<StepCounters> counters, std::shared_ptr<std::atomic<int64_t>> cacheBytes,
+                       std::shared_ptr<BrickMemory> memory)
+    : box(box_), values(memory->acquire(size_t(box_.voxelCount()))), valid{box_.lower, box_.lower},
+      counters_(std::move(counters)), cacheBytes_(std::move(cacheBytes)), memory_(std::move(memory)),
       bytes_(box_.voxelCount() * int64_t(sizeof(float)) + int64_t(sizeof(BrickEntry))) {
   if (counters_) counters_->bytesHeld.fetch_add(bytes_, std::memory_order_relaxed);
   cacheBytes_->fetch_add(bytes_, std::memory_order_relaxed);
 }
 
 BrickEntry::~BrickEntry() {
+  memory_->release(values, size_t(box.voxelCount()));
   if (counters_) counters_->bytesHeld.fetch_sub(bytes_, std::memory_order_relaxed);
   cacheBytes_->fetch_sub(bytes_, std::memory_order_relaxed);
 }
@@ -40,7 +42,7 @@ std::shared_ptr<BrickEntry> BrickCache::acquire(const BrickKey& key, const Box& 
     std::lock_guard lock(shard.mutex);
     auto& slot = shard.entries[key];
     if (!slot) {
-      slot = std::make_shared<BrickEntry>(box, counters, bytes_);
+      slot = std::make_shared<BrickEntry>(box, counters, bytes_, memory_);
       created = true;
     }
     entry = slot;

@@ -17,6 +17,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "fathom/pipeline/BrickMemory.h"
 #include "fathom/pipeline/StepCounters.h"
 #include "fathom/volume/Box.h"
 
@@ -30,13 +31,14 @@ struct BrickKey {
 
 class BrickEntry {
  public:
-  BrickEntry(Box box, std::shared_ptr<StepCounters> counters, std::shared_ptr<std::atomic<int64_t>> cacheBytes);
+  BrickEntry(Box box, std::shared_ptr<StepCounters> counters, std::shared_ptr<std::atomic<int64_t>> cacheBytes,
+             std::shared_ptr<BrickMemory> memory);
   ~BrickEntry();
   BrickEntry(const BrickEntry&) = delete;
   BrickEntry& operator=(const BrickEntry&) = delete;
 
   const Box box;               // the brick, clipped to the grid
-  std::unique_ptr<float[]> values;  // over `box`, x fastest; meaningful inside `valid`
+  float* const values;         // over `box`, x fastest; meaningful inside `valid`
   std::shared_mutex mutex;     // guards `valid` and writes to `values`
   Box valid;                   // computed part (empty at first)
   std::atomic<bool> complete{false};  // valid == box: values never change again, read without locking
@@ -45,6 +47,7 @@ class BrickEntry {
  private:
   std::shared_ptr<StepCounters> counters_;
   std::shared_ptr<std::atomic<int64_t>> cacheBytes_;
+  std::shared_ptr<BrickMemory> memory_;  // outlives the cache while an entry is still in use
   int64_t bytes_;
 };
 
@@ -81,6 +84,7 @@ class BrickCache {
 
   std::atomic<uint64_t> budget_;
   std::shared_ptr<std::atomic<int64_t>> bytes_;
+  std::shared_ptr<BrickMemory> memory_ = std::make_shared<BrickMemory>();
   std::atomic<uint64_t> clock_{0};
   std::atomic<uint64_t> evictions_{0};
   std::mutex evictionMutex_;  // one evicting thread at a time; never taken on a cache hit

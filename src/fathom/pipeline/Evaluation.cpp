@@ -363,14 +363,14 @@ void Evaluation::fetch(size_t stageIndex, const Box& region, float* out, const s
     std::shared_ptr<BrickEntry> entry = engine_->cache().acquire({stage.key, brick.first}, brickBox, stage.counters);
     if (entry->complete.load(std::memory_order_acquire)) {
       stage.counters->cacheHits.fetch_add(1, std::memory_order_relaxed);
-      copyBox(entry->values.get(), entry->box, out, region, need);
+      copyBox(entry->values, entry->box, out, region, need);
       return;
     }
     {
       std::shared_lock lock(entry->mutex);
       if (entry->valid.contains(need)) {
         stage.counters->cacheHits.fetch_add(1, std::memory_order_relaxed);
-        copyBox(entry->values.get(), entry->box, out, region, need);
+        copyBox(entry->values, entry->box, out, region, need);
         return;
       }
     }
@@ -388,11 +388,11 @@ void Evaluation::fetch(size_t stageIndex, const Box& region, float* out, const s
       // computation, and the entry must never be marked valid after a cut-short computation.
       detail::runIsolated([&] {
         if (missing == entry->box) {
-          computeStage(stageIndex, missing, entry->values.get(), hints);
+          computeStage(stageIndex, missing, entry->values, hints);
         } else {
           auto computed = std::make_unique_for_overwrite<float[]>(size_t(missing.voxelCount()));
           computeStage(stageIndex, missing, computed.get(), hints);
-          copyBox(computed.get(), missing, entry->values.get(), entry->box, missing);
+          copyBox(computed.get(), missing, entry->values, entry->box, missing);
         }
       });
       entry->valid = target;
@@ -400,7 +400,7 @@ void Evaluation::fetch(size_t stageIndex, const Box& region, float* out, const s
     } else {
       stage.counters->cacheHits.fetch_add(1, std::memory_order_relaxed);
     }
-    copyBox(entry->values.get(), entry->box, out, region, need);
+    copyBox(entry->values, entry->box, out, region, need);
   };
   if (bricks.size() == 1) {
     one(bricks.front());
