@@ -26,6 +26,10 @@ endif()
 if(FATHOM_NATIVE)
   add_compile_options(-march=native)
 endif()
+# Nothing reads errno after a math function; without this, GCC keeps every loop that calls
+# std::sqrt scalar (gradient_magnitude, shading), since a vector sqrt cannot set errno. Results
+# are unchanged: IEEE sqrt is exact either way.
+add_compile_options(-fno-math-errno)
 if(FATHOM_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)

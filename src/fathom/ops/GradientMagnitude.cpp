@@ -25,33 +25,38 @@ void GradientMagnitude::compute(const ConstBlock& input, const Block& output) co
   const int64_t width = out.size().x;
   const int64_t xShift = out.lower.x - in.lower.x;  // 0 or 1
   parallelFor(out.lower.z, out.upper.z, 1, [&](int64_t z0, int64_t z1) {
-    // Per slice: a = [1,2,1] and b = [-1,0,1] along z over the input plane; then per row the y
-    // kernels, then the x kernels on rows padded by one clamped voxel at each end.
-    float* smoothZ = detail::scratch(detail::ScratchSlot::Plane, size_t(inWidth * inHeight));
-    float* deriveZ = detail::scratch(detail::ScratchSlot::PlaneB, size_t(inWidth * inHeight));
+    // Per row: a = [1,2,1] and b = [-1,0,1] along z, kept for three rows in a ring (so everything
+    // a row needs stays in the first-level cache, where whole planes did not); then the y kernels,
+    // then the x kernels on rows padded by one clamped voxel at each end.
+    float* ring = detail::scratch(detail::ScratchSlot::Ring, size_t(6 * inWidth));
     float* rowSmoothY = detail::scratch(detail::ScratchSlot::Row, size_t(inWidth + 2));
     float* rowDeriveY = detail::scratch(detail::ScratchSlot::RowB, size_t(inWidth + 2));
     float* rowSmoothYb = detail::scratch(detail::ScratchSlot::RowC, size_t(inWidth + 2));
     for (int64_t z = z0; z < z1; ++z) {
       const int64_t zBelow = std::max(z - 1, in.lower.z), zAbove = std::min(z + 1, in.upper.z - 1);
-      for (int64_t y = in.lower.y; y < in.upper.y; ++y) {
+      // Ring slot of input row y: a at ring + slot * inWidth, b three slots further.
+      auto slotOf = [&](int64_t y) { return (y - in.lower.y) % 3; };
+      auto zPass = [&](int64_t y) {
         const float* below = &input.at(in.lower.x, y, zBelow);
         const float* here = &input.at(in.lower.x, y, z);
         const float* above = &input.at(in.lower.x, y, zAbove);
-        float* a = smoothZ + (y - in.lower.y) * inWidth;
-        float* b = deriveZ + (y - in.lower.y) * inWidth;
-#pragma GCC ivdep  // the scratch planes never overlap the input
+        float* a = ring + slotOf(y) * inWidth;
+        float* b = ring + (3 + slotOf(y)) * inWidth;
+#pragma GCC ivdep  // the ring never overlaps the input
         for (int64_t i = 0; i < inWidth; ++i) {
           a[i] = below[i] + 2 * here[i] + above[i];
           b[i] = above[i] - below[i];
         }
-      }
+      };
+      auto clampRow = [&](int64_t row) { return std::clamp(row, in.lower.y, in.upper.y - 1); };
+      int64_t next = clampRow(out.lower.y - 1);  // the next input row the z pass has not done yet
       for (int64_t y = out.lower.y; y < out.upper.y; ++y) {
-        auto planeRow = [&](const float* plane, int64_t row) {
-          return plane + (std::clamp(row, in.lower.y, in.upper.y - 1) - in.lower.y) * inWidth;
-        };
-        const float *aSouth = planeRow(smoothZ, y - 1), *aHere = planeRow(smoothZ, y), *aNorth = planeRow(smoothZ, y + 1);
-        const float *bSouth = planeRow(deriveZ, y - 1), *bHere = planeRow(deriveZ, y), *bNorth = planeRow(deriveZ, y + 1);
+        for (const int64_t last = clampRow(y + 1); next <= last; ++next) zPass(next);
+        const int64_t south = clampRow(y - 1), north = clampRow(y + 1);
+        const float *aSouth = ring + slotOf(south) * inWidth, *aHere = ring + slotOf(y) * inWidth,
+                    *aNorth = ring + slotOf(north) * inWidth;
+        const float *bSouth = ring + (3 + slotOf(south)) * inWidth, *bHere = ring + (3 + slotOf(y)) * inWidth,
+                    *bNorth = ring + (3 + slotOf(north)) * inWidth;
         float* sa = rowSmoothY + 1;
         float* da = rowDeriveY + 1;
         float* sb = rowSmoothYb + 1;
