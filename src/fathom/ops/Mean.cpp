@@ -25,9 +25,12 @@ Index3 MeanFilter::radius() const {
 
 void MeanFilter::compute(const ConstBlock& input, const Block& output) const {
   const int64_t taps = size_;
-  const double divisor = double(size_);
+  // A multiplication by the reciprocal, not a division: the double quotient differs by at most
+  // one double ulp, which survives the rounding to float about once in 2^29 voxels, while eight
+  // double divisions cost more than everything else in a pass (the mean was 6x a memory pass).
+  const double reciprocal = 1.0 / double(size_);
   detail::separablePasses(input, output, radius(), [&](int) {
-    return [taps, divisor](const float* const* tapRows, float* out, int64_t width) {
+    return [taps, reciprocal](const float* const* tapRows, float* out, int64_t width) {
       constexpr int64_t chunk = 64;
       double sums[chunk];
       for (int64_t start = 0; start < width; start += chunk) {
@@ -37,7 +40,7 @@ void MeanFilter::compute(const ConstBlock& input, const Block& output) const {
           const float* row = tapRows[d] + start;
           for (int64_t i = 0; i < count; ++i) sums[i] += row[i];
         }
-        for (int64_t i = 0; i < count; ++i) out[start + i] = float(sums[i] / divisor);
+        for (int64_t i = 0; i < count; ++i) out[start + i] = float(sums[i] * reciprocal);
       }
     };
   });
