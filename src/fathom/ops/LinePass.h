@@ -24,8 +24,11 @@ namespace fathom::detail {
 // they stay in the first-level cache; the order of the passes is scipy's (its axis 0 is our z).
 // Slices-then-rows, as before, needed whole filtered planes (1 MiB for a 256^2 slice ring of
 // three) and ran from the second-level cache or beyond: the mean was 6x a memory pass.
-template <class KernelForAxis>
-void separablePasses(const ConstBlock& input, const Block& output, Index3 radius, const KernelForAxis& kernelFor) {
+// finishRow(y, z, row, width), when given, runs on each output row right after its x pass, while
+// the row is still in the first-level cache (unsharp combines it with the input there).
+template <class KernelForAxis, class FinishRow>
+void separablePasses(const ConstBlock& input, const Block& output, Index3 radius, const KernelForAxis& kernelFor,
+                     const FinishRow& finishRow) {
   const Box& in = input.box;
   const Box& out = output.box;
   if (out.empty()) return;
@@ -53,10 +56,17 @@ void separablePasses(const ConstBlock& input, const Block& output, Index3 radius
         kernelY(taps.data(), passY, inWidth);
         padRow(passY, inWidth, out.lower.x - radius.x - in.lower.x, width + 2 * radius.x, padded);
         for (int64_t d = 0; d <= 2 * radius.x; ++d) taps[size_t(d)] = padded + d;
-        kernelX(taps.data(), &output.at(out.lower.x, y, z), width);
+        float* row = &output.at(out.lower.x, y, z);
+        kernelX(taps.data(), row, width);
+        finishRow(y, z, row, width);
       }
     }
   });
+}
+
+template <class KernelForAxis>
+void separablePasses(const ConstBlock& input, const Block& output, Index3 radius, const KernelForAxis& kernelFor) {
+  separablePasses(input, output, radius, kernelFor, [](int64_t, int64_t, float*, int64_t) {});
 }
 
 }  // namespace fathom::detail

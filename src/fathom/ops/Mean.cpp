@@ -24,12 +24,16 @@ Index3 MeanFilter::radius() const {
 }
 
 void MeanFilter::compute(const ConstBlock& input, const Block& output) const {
+  compute(input, output, RowFinish{});
+}
+
+void MeanFilter::compute(const ConstBlock& input, const Block& output, const RowFinish& finishRow) const {
   const int64_t taps = size_;
   // A multiplication by the reciprocal, not a division: the double quotient differs by at most
-  // one double ulp, which survives the rounding to float about once in 2^29 voxels, while eight
-  // double divisions cost more than everything else in a pass (the mean was 6x a memory pass).
+  // one double ulp, which survives the rounding to float about once in 2^29 voxels, and a vector
+  // of double divisions is the slowest instruction of the pass.
   const double reciprocal = 1.0 / double(size_);
-  detail::separablePasses(input, output, radius(), [&](int) {
+  auto kernelFor = [&](int) {
     return [taps, reciprocal](const float* const* tapRows, float* out, int64_t width) {
       constexpr int64_t chunk = 64;
       double sums[chunk];
@@ -43,7 +47,11 @@ void MeanFilter::compute(const ConstBlock& input, const Block& output) const {
         for (int64_t i = 0; i < count; ++i) out[start + i] = float(sums[i] * reciprocal);
       }
     };
-  });
+  };
+  if (finishRow)
+    detail::separablePasses(input, output, radius(), kernelFor, finishRow);
+  else
+    detail::separablePasses(input, output, radius(), kernelFor);
 }
 
 }  // namespace fathom

@@ -1,4 +1,7 @@
 #pragma once
+#include <cstdint>
+#include <functional>
+
 #include "fathom/ops/Operation.h"
 
 namespace fathom {
@@ -13,6 +16,10 @@ class MeanFilter final : public Operation {
   const OperationInfo& info() const override { return describe(); }
   Index3 radius() const override;
   void compute(const ConstBlock& input, const Block& output) const override;
+  // The same, with finishRow(y, z, row, width) run on each output row as soon as it is averaged,
+  // while it is still in cache (unsharp folds its combining pass in there).
+  using RowFinish = std::function<void(int64_t y, int64_t z, float* row, int64_t width)>;
+  void compute(const ConstBlock& input, const Block& output, const RowFinish& finishRow) const;
   ValueBound outputBound(ValueBound input) const override { return input; }  // an average
 
  private:

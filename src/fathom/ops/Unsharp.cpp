@@ -1,7 +1,5 @@
 #include "fathom/ops/Unsharp.h"
 
-#include "fathom/core/Parallel.h"
-
 namespace fathom {
 
 const OperationInfo& Unsharp::describe() {
@@ -22,17 +20,11 @@ Unsharp::Unsharp(ParamSet params, const SourceInfo& source)
 }
 
 void Unsharp::compute(const ConstBlock& input, const Block& output) const {
-  mean_.compute(input, output);
-  const Box& out = output.box;
-  const int64_t width = out.size().x;
   const float k = k_, rest = 1.0f - k_;
-  parallelFor(out.lower.z, out.upper.z, 1, [&](int64_t z0, int64_t z1) {
-    for (int64_t z = z0; z < z1; ++z)
-      for (int64_t y = out.lower.y; y < out.upper.y; ++y) {
-        const float* source = &input.at(out.lower.x, y, z);
-        float* target = &output.at(out.lower.x, y, z);
-        for (int64_t i = 0; i < width; ++i) target[i] = k * source[i] + rest * target[i];
-      }
+  const int64_t x0 = output.box.lower.x;
+  mean_.compute(input, output, [&](int64_t y, int64_t z, float* row, int64_t width) {
+    const float* source = &input.at(x0, y, z);
+    for (int64_t i = 0; i < width; ++i) row[i] = k * source[i] + rest * row[i];
   });
 }
 
