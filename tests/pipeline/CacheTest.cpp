@@ -97,6 +97,23 @@ TEST(Cache, RegionsComputeOnlyWhatTheyNeed) {
   EXPECT_EQ(bitDifferences(cut(reconstructed(volume, threeSteps().steps), volume->grid(), box), values, "region"), 0);
 }
 
+TEST(Cache, ACallerThatWillReadTheNeighborsGetsWholeUpstreamBricks) {
+  // The ray caster's ensure(region, likely = the volume): the last step still computes exactly the
+  // region, but every upstream brick it needs is computed whole, not just its halo.
+  auto volume = noise({64, 64, 64});
+  Session session(volume, threeSteps(), {.mode = EvaluationMode::Integrated, .brickSize = 16});
+  auto field = session.field();
+  const Box box{{16, 16, 16}, {32, 32, 32}};
+  field->ensure(box, volume->grid().bounds());
+  auto stats = session.stats();
+  EXPECT_EQ(stats.steps[2].voxelsComputed, uint64_t(box.voxelCount()));
+  // The Laplacian's halo [15, 33)^3 lies in bricks 0..2 along each axis: 27 whole 16^3 bricks.
+  EXPECT_EQ(stats.steps[1].voxelsComputed, uint64_t(27 * 16 * 16 * 16));
+  EXPECT_EQ(stats.steps[1].bricksComputed, 27u);
+  auto expected = reconstructed(volume, threeSteps().steps);
+  EXPECT_EQ(bitDifferences(cut(expected, volume->grid(), box), cut(field->values(), volume->grid(), box), "box"), 0);
+}
+
 TEST(Cache, TinyBudgetEvictsAndStaysCorrect) {
   // Small: without a cache every brick recomputes its upstream bricks, 27-fold per step.
   auto volume = noise({21, 18, 17});
