@@ -67,7 +67,7 @@ TEST(Memory, LargeBuffersHoldTheirValuesAndUseHugePagesWhereTheKernelAllows) {
   constexpr size_t count = size_t(16) << 20;  // 64 MiB of floats
   std::vector<float> source(1000);
   for (size_t index = 0; index < source.size(); ++index) source[index] = float(index) * 0.5f;
-  auto copy = makeLargeVector(source.data(), source.size());
+  auto copy = makeLargeVector(source.size(), source.data());
   EXPECT_EQ(*copy, source);
   auto zeros = makeLargeVector(count);
   ASSERT_EQ(zeros->size(), count);

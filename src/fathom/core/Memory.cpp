@@ -82,19 +82,18 @@ std::unique_ptr<float[]> makeLargeBuffer(size_t count) {
   return buffer;
 }
 
-std::shared_ptr<std::vector<float>> makeLargeVector(size_t count) {
-  auto values = std::make_shared<std::vector<float>>();
-  values->reserve(count);
-  adviseHugePages(values->data(), count * sizeof(float));
-  values->resize(count);
-  return values;
+void assignLarge(std::vector<float>& values, size_t count, const float* first) {
+  std::vector<float> fresh;
+  fresh.reserve(count);
+  adviseHugePages(fresh.data(), count * sizeof(float));
+  if (first) fresh.assign(first, first + count);
+  else fresh.resize(count);
+  values = std::move(fresh);
 }
 
-std::shared_ptr<std::vector<float>> makeLargeVector(const float* first, size_t count) {
+std::shared_ptr<std::vector<float>> makeLargeVector(size_t count, const float* first) {
   auto values = std::make_shared<std::vector<float>>();
-  values->reserve(count);
-  adviseHugePages(values->data(), count * sizeof(float));
-  values->assign(first, first + count);
+  assignLarge(*values, count, first);
   return values;
 }
 

@@ -30,9 +30,9 @@ void checkAllocation(uint64_t bytes, std::string_view what);
 void adviseHugePages(void* data, size_t bytes);
 // Uninitialized, like std::make_unique_for_overwrite.
 std::unique_ptr<float[]> makeLargeBuffer(size_t count);
-// Zero-filled, or a copy of [first, first + count).
-std::shared_ptr<std::vector<float>> makeLargeVector(size_t count);
-std::shared_ptr<std::vector<float>> makeLargeVector(const float* first, size_t count);
+// `values` becomes `count` zeros, or a copy of [first, first + count), in fresh advised memory.
+void assignLarge(std::vector<float>& values, size_t count, const float* first = nullptr);
+std::shared_ptr<std::vector<float>> makeLargeVector(size_t count, const float* first = nullptr);
 
 // "1.5 MiB" and the like.
 std::string formatBytes(uint64_t bytes);

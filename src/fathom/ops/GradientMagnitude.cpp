@@ -21,7 +21,7 @@ GradientMagnitude::GradientMagnitude(ParamSet params, const SourceInfo&) { param
 void GradientMagnitude::compute(const ConstBlock& input, const Block& output) const {
   const Box& in = input.box;
   const Box& out = output.box;
-  const int64_t inWidth = in.size().x, inHeight = in.size().y;
+  const int64_t inWidth = in.size().x;
   const int64_t width = out.size().x;
   const int64_t xShift = out.lower.x - in.lower.x;  // 0 or 1
   parallelFor(out.lower.z, out.upper.z, 1, [&](int64_t z0, int64_t z1) {

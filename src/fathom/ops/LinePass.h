@@ -23,7 +23,8 @@ namespace fathom::detail {
 // 2ry+1 rows), their y pass, and the x pass of that row padded. All buffers are a few rows, so
 // they stay in the first-level cache; the order of the passes is scipy's (its axis 0 is our z).
 // Slices-then-rows, as before, needed whole filtered planes (1 MiB for a 256^2 slice ring of
-// three) and ran from the second-level cache or beyond: the mean was 6x a memory pass.
+// three) that ran from the second-level cache or beyond (mean 3 at 2 threads: 17-19 ms then,
+// 13-14 ms now, with the mean's reciprocal).
 // finishRow(y, z, row, width), when given, runs on each output row right after its x pass, while
 // the row is still in the first-level cache (unsharp combines it with the input there).
 template <class KernelForAxis, class FinishRow>

@@ -10,7 +10,7 @@
 
 namespace fathom::detail {
 
-enum class ScratchSlot { Row, RowB, RowC, Plane, PlaneB, Ring, Ring2, Count };
+enum class ScratchSlot { Row, RowB, RowC, Ring, Count };
 
 // A buffer of at least `count` floats, private to the calling thread until it asks for the same
 // slot again. Contents are unspecified.

@@ -4,9 +4,9 @@
 //
 // An entry covers one brick of the grid but may hold only part of it: `valid` is the box computed
 // so far (integrated evaluation asks each step for exactly the region it needs, plus the caller's
-// hint, so a slice stays cheap and a ray caster, which hints the whole volume, gets whole bricks). Entries are shared
-// pointers: eviction only drops the cache's reference, a thread still copying from an entry keeps
-// it alive. Thread safety: the map is split into shards with one mutex each (held only to find or
+// hint: a slice stays cheap, and a ray caster, which hints the whole volume, gets whole bricks).
+// Entries are shared pointers: eviction only drops the cache's reference, a thread still copying
+// from an entry keeps it alive. Their values live in BrickMemory's slabs. Thread safety: the map is split into shards with one mutex each (held only to find or
 // insert), an entry's contents are guarded by its own shared_mutex, and a complete entry is read
 // without any lock.
 #include <atomic>

@@ -263,9 +263,7 @@ std::vector<float> Evaluation::evaluateWholeSoFar(const std::vector<PointwiseSte
   const Box bounds = grid().bounds();
   checkAllocation(uint64_t(bounds.voxelCount()) * sizeof(float), "a whole intermediate volume");
   std::vector<float> whole;
-  whole.reserve(size_t(bounds.voxelCount()));
-  adviseHugePages(whole.data(), size_t(bounds.voxelCount()) * sizeof(float));
-  whole.resize(size_t(bounds.voxelCount()));
+  assignLarge(whole, size_t(bounds.voxelCount()));
   // The plan is still being built: evaluate with the stages so far and `pending` as the tail.
   auto* self = const_cast<Evaluation*>(this);
   std::vector<PointwiseStep> saved = std::move(self->finalMaps_);
@@ -303,7 +301,7 @@ std::shared_ptr<const std::vector<float>> Evaluation::reconstructIsolated(size_t
     if (op->isPointwise()) {
       if (!owned) {
         checkAllocation(uint64_t(count) * sizeof(float), "a reconstructed volume");
-        owned = makeLargeVector(current, size_t(count));
+        owned = makeLargeVector(size_t(count), current);
       }
       float* values = owned->data();
       parallelFor(0, count, 1 << 16, [&](int64_t begin, int64_t end) {

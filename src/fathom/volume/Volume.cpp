@@ -17,11 +17,7 @@ Volume::Volume(Grid grid, int channelCount, VoxelType storedType)
   checkAllocation(bytes, "volume of " + std::to_string(grid_.dims.x) + "x" + std::to_string(grid_.dims.y) + "x" +
                              std::to_string(grid_.dims.z) + "x" + std::to_string(channelCount));
   channels_.resize(size_t(channelCount));
-  for (auto& channel : channels_) {
-    channel.reserve(size_t(grid_.voxelCount()));
-    adviseHugePages(channel.data(), size_t(grid_.voxelCount()) * sizeof(float));
-    channel.assign(size_t(grid_.voxelCount()), 0.0f);
-  }
+  for (auto& channel : channels_) assignLarge(channel, size_t(grid_.voxelCount()));
 }
 
 std::span<float> Volume::channel(int index) {
