@@ -1,7 +1,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
+#include <limits>
 #include <random>
+#include <vector>
 
 #include "fathom/core/Error.h"
 #include "fathom/ops/IntensityTable.h"
@@ -82,6 +85,36 @@ TEST(IntensityTable, LargeTablesAgreeWithLinearSearch) {
     if (points[index + 1][0] == points[index][0]) continue;
     EXPECT_NEAR(table.apply(points[index][0]), points[index][1], 1e-12) << index;
   }
+}
+
+// Equalize's tables are uniform: their rows take a vectorized path, which must give the bits of
+// the per-value apply() that folded steps use, at breakpoints, between them, outside and for NaN.
+TEST(IntensityTable, UniformTableRowsGiveTheBitsOfApply) {
+  std::vector<IntensityTable::Point> points;
+  std::mt19937 generator(5);
+  std::uniform_real_distribution<double> level(-3, 7);
+  const double first = -12.5, step = 0.37;
+  for (int index = 0; index <= 4096; ++index) points.push_back({first + step * index, level(generator)});
+  IntensityTable table(points);
+  std::vector<float> input;
+  std::uniform_real_distribution<float> anywhere(float(first - 50), float(first + step * 4096 + 50));
+  for (int sample = 0; sample < 50000; ++sample) input.push_back(anywhere(generator));
+  for (const auto& point : points) input.push_back(float(point[0]));
+  for (const auto& point : points) input.push_back(std::nextafter(float(point[0]), -1e30f));
+  input.push_back(std::numeric_limits<float>::quiet_NaN());
+  input.push_back(std::numeric_limits<float>::infinity());
+  input.push_back(-std::numeric_limits<float>::infinity());
+  std::vector<float> output(input.size());
+  table.apply(input, output);
+  int64_t differences = 0;
+  for (size_t index = 0; index < input.size(); ++index) {
+    float expected = table.apply(input[index]);
+    differences += std::memcmp(&expected, &output[index], sizeof(float)) != 0;
+  }
+  EXPECT_EQ(differences, 0);
+  EXPECT_TRUE(std::isnan(output[input.size() - 3]));
+  EXPECT_EQ(output[input.size() - 2], float(points.back()[1]));
+  EXPECT_EQ(output[input.size() - 1], float(points.front()[1]));
 }
 
 }  // namespace fathom

@@ -37,7 +37,7 @@ IntensityTable::IntensityTable(std::vector<Point> points) : points_(std::move(po
       cellSegment_[cell] = uint32_t(segment > 0 ? segment - 1 : 0);
     }
     const double step = span / double(points_.size() - 1);
-    uniform_ = true;
+    uniform_ = points_.size() < (size_t(1) << 30);  // applyUniform indexes in 32 bits
     for (size_t index = 0; index < points_.size() && uniform_; ++index)
       uniform_ = std::fabs(points_[index][0] - (points_.front()[0] + step * double(index))) <= 1e-9 * span;
     if (uniform_) uniformScale_ = 1.0 / step;
@@ -157,21 +157,29 @@ void IntensityTable::applyLarge(const float* __restrict input, float* __restrict
 void IntensityTable::applyUniform(const float* __restrict input, float* __restrict output, int64_t count) const {
   const double first = points_.front()[0], last = points_.back()[0];
   const double firstLevel = points_.front()[1], lastLevel = points_.back()[1];
-  const int64_t lastSegment = int64_t(points_.size()) - 2;
-  const Point* points = points_.data();
-  const double* slopes = slopes_.data();
+  const int32_t lastSegment = int32_t(points_.size()) - 2;
+  // Breakpoint k is flat[2k], its level flat[2k + 1]: the loop reads them with vector gathers.
+  static_assert(sizeof(Point) == 2 * sizeof(double));
+  const double* __restrict flat = points_.front().data();
+  const double* __restrict slopes = slopes_.data();
+  // Written so that GCC vectorizes it (no branch, no select on the input's NaN: a NaN clamps to
+  // the first breakpoint here and is put back by the second loop); the arithmetic is apply()'s.
   for (int64_t index = 0; index < count; ++index) {
     const double value = input[index];
-    const double clamped = std::min(std::max(value, first), last);
-    int64_t segment = std::min<int64_t>(int64_t((clamped - first) * uniformScale_), lastSegment);
+    double clamped = value >= first ? value : first;
+    clamped = clamped <= last ? clamped : last;
+    int32_t segment = int32_t((clamped - first) * uniformScale_);
+    segment = segment < lastSegment ? segment : lastSegment;
     // The computed segment may be one off where rounding meets a breakpoint.
-    segment += (segment < lastSegment) & (points[segment + 1][0] <= clamped);
-    segment -= (segment > 0) & (points[segment][0] > clamped);
-    double mapped = points[segment][1] + (clamped - points[segment][0]) * slopes[segment];
+    segment += int32_t(flat[2 * segment + 2] <= clamped) & int32_t(segment < lastSegment);
+    segment -= int32_t(flat[2 * segment] > clamped) & int32_t(segment > 0);
+    double mapped = flat[2 * segment + 1] + (clamped - flat[2 * segment]) * slopes[segment];
     mapped = value < first ? firstLevel : mapped;
     mapped = value >= last ? lastLevel : mapped;
-    output[index] = value != value ? input[index] : float(mapped);  // NaN stays NaN
+    output[index] = float(mapped);
   }
+  for (int64_t index = 0; index < count; ++index)
+    output[index] = input[index] != input[index] ? input[index] : output[index];  // NaN stays NaN
 }
 
 void IntensityTable::applyRow(const float* input, float* output, int64_t count) const {
