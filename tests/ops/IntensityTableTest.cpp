@@ -112,6 +112,10 @@ TEST(IntensityTable, UniformTableRowsGiveTheBitsOfApply) {
     differences += std::memcmp(&expected, &output[index], sizeof(float)) != 0;
   }
   EXPECT_EQ(differences, 0);
+  // In place (input and output the same span) gives the same.
+  std::vector<float> inPlace = input;
+  table.apply(inPlace, inPlace);
+  EXPECT_EQ(std::memcmp(inPlace.data(), output.data(), output.size() * sizeof(float)), 0);
   EXPECT_TRUE(std::isnan(output[input.size() - 3]));
   EXPECT_EQ(output[input.size() - 2], float(points.back()[1]));
   EXPECT_EQ(output[input.size() - 1], float(points.front()[1]));

@@ -154,7 +154,7 @@ void IntensityTable::applyLarge(const float* __restrict input, float* __restrict
   }
 }
 
-void IntensityTable::applyUniform(const float* __restrict input, float* __restrict output, int64_t count) const {
+void IntensityTable::applyUniform(const float* input, float* output, int64_t count) const {
   const double first = points_.front()[0], last = points_.back()[0];
   const double firstLevel = points_.front()[1], lastLevel = points_.back()[1];
   const int32_t lastSegment = int32_t(points_.size()) - 2;
@@ -162,24 +162,31 @@ void IntensityTable::applyUniform(const float* __restrict input, float* __restri
   static_assert(sizeof(Point) == 2 * sizeof(double));
   const double* __restrict flat = points_.front().data();
   const double* __restrict slopes = slopes_.data();
-  // Written so that GCC vectorizes it (no branch, no select on the input's NaN: a NaN clamps to
-  // the first breakpoint here and is put back by the second loop); the arithmetic is apply()'s.
-  for (int64_t index = 0; index < count; ++index) {
-    const double value = input[index];
-    double clamped = value >= first ? value : first;
-    clamped = clamped <= last ? clamped : last;
-    int32_t segment = int32_t((clamped - first) * uniformScale_);
-    segment = segment < lastSegment ? segment : lastSegment;
-    // The computed segment may be one off where rounding meets a breakpoint.
-    segment += int32_t(flat[2 * segment + 2] <= clamped) & int32_t(segment < lastSegment);
-    segment -= int32_t(flat[2 * segment] > clamped) & int32_t(segment > 0);
-    double mapped = flat[2 * segment + 1] + (clamped - flat[2 * segment]) * slopes[segment];
-    mapped = value < first ? firstLevel : mapped;
-    mapped = value >= last ? lastLevel : mapped;
-    output[index] = float(mapped);
+  // In chunks through a local buffer, so that input and output may be the same row. The first
+  // loop is written so that GCC vectorizes it (no branch, no select on the input's NaN: a NaN
+  // clamps to the first breakpoint there and is put back by the second); the arithmetic is apply()'s.
+  constexpr int64_t chunk = 256;
+  float mapped[chunk];
+  for (int64_t start = 0; start < count; start += chunk) {
+    const int64_t size = std::min(chunk, count - start);
+    const float* in = input + start;
+    for (int64_t index = 0; index < size; ++index) {
+      const double value = in[index];
+      double clamped = value >= first ? value : first;
+      clamped = clamped <= last ? clamped : last;
+      int32_t segment = int32_t((clamped - first) * uniformScale_);
+      segment = segment < lastSegment ? segment : lastSegment;
+      // The computed segment may be one off where rounding meets a breakpoint.
+      segment += int32_t(flat[2 * segment + 2] <= clamped) & int32_t(segment < lastSegment);
+      segment -= int32_t(flat[2 * segment] > clamped) & int32_t(segment > 0);
+      double level = flat[2 * segment + 1] + (clamped - flat[2 * segment]) * slopes[segment];
+      level = value < first ? firstLevel : level;
+      level = value >= last ? lastLevel : level;
+      mapped[index] = float(level);
+    }
+    for (int64_t index = 0; index < size; ++index)
+      output[start + index] = in[index] != in[index] ? in[index] : mapped[index];  // NaN stays NaN
   }
-  for (int64_t index = 0; index < count; ++index)
-    output[index] = input[index] != input[index] ? input[index] : output[index];  // NaN stays NaN
 }
 
 void IntensityTable::applyRow(const float* input, float* output, int64_t count) const {
