@@ -12,7 +12,8 @@ import time
 import numpy as np
 import scipy.ndimage as ndimage
 import vtk
-from vtk.util import numpy_support
+
+from vtk_scene import image_of, scene
 
 path, threads = sys.argv[1], int(sys.argv[2])
 n = 256
@@ -21,45 +22,7 @@ tables = {"translucent": [(0, 0), (40, 0), (255, 0.3)], "opaque": [(0, 0), (40, 
 
 
 def render(values, points):
-    image = vtk.vtkImageData()
-    image.SetDimensions(n, n, n)
-    image.GetPointData().SetScalars(numpy_support.numpy_to_vtk(values.ravel(), deep=False, array_type=vtk.VTK_FLOAT))
-    color = vtk.vtkColorTransferFunction()
-    for t, rgb in [(0.0, (0.267004, 0.004874, 0.329415)), (0.25, (0.229739, 0.322361, 0.545706)),
-                   (0.5, (0.127568, 0.566949, 0.550556)), (0.75, (0.369214, 0.788888, 0.382914)),
-                   (1.0, (0.993248, 0.906157, 0.143936))]:
-        color.AddRGBPoint(255 * t, *rgb)
-    opacity = vtk.vtkPiecewiseFunction()
-    for value, alpha in points:
-        opacity.AddPoint(value, alpha)
-    prop = vtk.vtkVolumeProperty()
-    prop.SetColor(color)
-    prop.SetScalarOpacity(opacity)
-    prop.SetInterpolationTypeToLinear()
-    prop.ShadeOn()
-    prop.SetAmbient(0.25)
-    prop.SetDiffuse(0.7)
-    prop.SetSpecular(0.3)
-    prop.SetSpecularPower(24)
-    mapper = vtk.vtkFixedPointVolumeRayCastMapper()
-    mapper.SetInputData(image)
-    mapper.SetSampleDistance(0.5)
-    mapper.SetAutoAdjustSampleDistances(0)
-    mapper.SetNumberOfThreads(threads)
-    volume = vtk.vtkVolume()
-    volume.SetMapper(mapper)
-    volume.SetProperty(prop)
-    renderer = vtk.vtkRenderer()
-    renderer.AddVolume(volume)
-    window = vtk.vtkRenderWindow()
-    window.SetOffScreenRendering(1)
-    window.SetSize(512, 512)
-    window.AddRenderer(renderer)
-    renderer.ResetCamera()
-    camera = renderer.GetActiveCamera()
-    camera.Azimuth(30)
-    camera.Elevation(20)
-    camera.OrthogonalizeViewUp()
+    window, _ = scene(image_of(values.ravel(), n, vtk.VTK_FLOAT, deep=False), points, threads)
     window.Render()
 
 
