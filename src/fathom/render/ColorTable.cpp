@@ -23,21 +23,24 @@ double interpolatePoints(const std::vector<std::array<double, 2>>& points, doubl
   return (*lower)[1] + ((*upper)[1] - (*lower)[1]) * weight;
 }
 
-double layerOpacity(const ColorLayer& layer, double value) {
-  if (value <= layer.low || value >= layer.high) return value == layer.center ? layer.opacity : 0.0;
-  if (value <= layer.center)
-    return layer.center > layer.low ? layer.opacity * (value - layer.low) / (layer.center - layer.low) : layer.opacity;
-  return layer.high > layer.center ? layer.opacity * (layer.high - value) / (layer.high - layer.center) : layer.opacity;
+// A layer's tent inside (low, high): 1 at the center, falling linearly to 0 at low and high (a
+// center on an end makes that side flat).
+double layerTent(const ColorLayer& layer, double value) {
+  if (value <= layer.center) return layer.center > layer.low ? (value - layer.low) / (layer.center - layer.low) : 1.0;
+  return layer.high > layer.center ? (layer.high - value) / (layer.high - layer.center) : 1.0;
 }
 
-// A surface layer's optical depth per intensity unit: a triangle over [low, high] whose integral
-// is -ln(1 - opacity), the depth that one crossing of the interval accumulates.
+double layerOpacity(const ColorLayer& layer, double value) {
+  if (value <= layer.low || value >= layer.high) return value == layer.center ? layer.opacity : 0.0;
+  return layer.opacity * layerTent(layer, value);
+}
+
+// A surface layer's optical depth per intensity unit: the tent scaled so that its integral over
+// [low, high] is -ln(1 - opacity), the depth that one crossing of the interval accumulates.
 double surfaceDepth(const ColorLayer& layer, double value) {
   if (!(layer.high > layer.low) || value <= layer.low || value >= layer.high) return 0.0;
   double total = -std::log1p(-std::min(layer.opacity, 0.999));
-  double peak = 2 * total / (layer.high - layer.low);
-  if (value <= layer.center) return layer.center > layer.low ? peak * (value - layer.low) / (layer.center - layer.low) : peak;
-  return layer.high > layer.center ? peak * (layer.high - value) / (layer.high - layer.center) : peak;
+  return 2 * total / (layer.high - layer.low) * layerTent(layer, value);
 }
 
 }  // namespace
