@@ -5,6 +5,7 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstdlib>
 #include <random>
 #include <thread>
@@ -53,11 +54,16 @@ void runOperation(benchmark::State& state, std::string name, ParamMap params) {
   state.counters["threads"] = double(threadCount());
 }
 
-void threadArgs(benchmark::internal::Benchmark* bench) {
+void threadCounts(benchmark::internal::Benchmark* bench) {
   int all = int(std::thread::hardware_concurrency());
   bench->ArgName("threads")->Arg(1);
   if (all > 1) bench->Arg(all);
-  bench->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(0.5);
+  bench->Unit(benchmark::kMillisecond);
+}
+
+void threadArgs(benchmark::internal::Benchmark* bench) {
+  threadCounts(bench);
+  bench->UseRealTime()->MinTime(0.5);
 }
 
 // One parallel read+write pass over the volume: the floor for memory-bound operations.
@@ -76,6 +82,33 @@ void memoryPass(benchmark::State& state) {
   state.counters["threads"] = double(threadCount());
 }
 BENCHMARK(memoryPass)->Name("runOperation/memory_pass")->Apply(threadArgs);
+
+// The same pass over buffers 16 times larger, reported per 256³ worth of voxels. Where the last
+// level cache holds a whole 256³ volume (some server parts hold 96 MiB or more per core complex),
+// memory_pass above measures cache bandwidth, not memory bandwidth; this one cannot stay in cache.
+void memoryPassUncached(benchmark::State& state) {
+  ThreadLimit limit(int(state.range(0)));
+  constexpr int64_t factor = 16;
+  const int64_t chunk = edge() * edge();
+  const int64_t count = chunk * edge() * factor;
+  std::vector<float> input(size_t(count), 1.0f), output(size_t(count), 0.0f);
+  for (auto _ : state) {
+    auto start = std::chrono::steady_clock::now();
+    parallelFor(0, count / chunk, 1, [&](int64_t c0, int64_t c1) {
+      std::copy(input.begin() + c0 * chunk, input.begin() + c1 * chunk, output.begin() + c0 * chunk);
+    });
+    benchmark::DoNotOptimize(output.data());
+    benchmark::ClobberMemory();
+    std::chrono::duration<double> elapsed = std::chrono::steady_clock::now() - start;
+    state.SetIterationTime(elapsed.count() / double(factor));
+  }
+  state.counters["threads"] = double(threadCount());
+}
+BENCHMARK(memoryPassUncached)
+    ->Name("runOperation/memory_pass_uncached")
+    ->Apply(threadCounts)
+    ->UseManualTime()
+    ->MinTime(2.0);
 
 #define FATHOM_BENCH_OP(label, name, ...) \
   BENCHMARK_CAPTURE(runOperation, label, name, ParamMap{__VA_ARGS__})->Apply(threadArgs)

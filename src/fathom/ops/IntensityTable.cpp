@@ -40,7 +40,15 @@ IntensityTable::IntensityTable(std::vector<Point> points) : points_(std::move(po
     uniform_ = points_.size() < (size_t(1) << 30);  // applyUniform indexes in 32 bits
     for (size_t index = 0; index < points_.size() && uniform_; ++index)
       uniform_ = std::fabs(points_[index][0] - (points_.front()[0] + step * double(index))) <= 1e-9 * span;
-    if (uniform_) uniformScale_ = 1.0 / step;
+    if (uniform_) {
+      uniformScale_ = 1.0 / step;
+      uniformLevels_.resize(points_.size() - 1);
+      uniformRises_.resize(points_.size() - 1);
+      for (size_t segment = 0; segment + 1 < points_.size(); ++segment) {
+        uniformLevels_[segment] = points_[segment][1];
+        uniformRises_[segment] = points_[segment + 1][1] - points_[segment][1];
+      }
+    }
   }
 }
 
@@ -158,13 +166,11 @@ void IntensityTable::applyUniform(const float* input, float* output, int64_t cou
   const double first = points_.front()[0], last = points_.back()[0];
   const double firstLevel = points_.front()[1], lastLevel = points_.back()[1];
   const int32_t lastSegment = int32_t(points_.size()) - 2;
-  // Breakpoint k is flat[2k], its level flat[2k + 1]: the loop reads them with vector gathers.
-  static_assert(sizeof(Point) == 2 * sizeof(double));
-  const double* __restrict flat = points_.front().data();
-  const double* __restrict slopes = slopes_.data();
+  const double* __restrict levels = uniformLevels_.data();
+  const double* __restrict rises = uniformRises_.data();
   // In chunks through a local buffer, so that input and output may be the same row. The first
-  // loop is written so that GCC vectorizes it (no branch, no select on the input's NaN: a NaN
-  // clamps to the first breakpoint there and is put back by the second); the arithmetic is apply()'s.
+  // loop has no branch and no select on the input's NaN, so GCC vectorizes it with two gathers; a
+  // NaN clamps to the first breakpoint there and is put back by the second loop.
   constexpr int64_t chunk = 256;
   float mapped[chunk];
   for (int64_t start = 0; start < count; start += chunk) {
@@ -174,12 +180,12 @@ void IntensityTable::applyUniform(const float* input, float* output, int64_t cou
       const double value = in[index];
       double clamped = value >= first ? value : first;
       clamped = clamped <= last ? clamped : last;
-      int32_t segment = int32_t((clamped - first) * uniformScale_);
+      const double position = (clamped - first) * uniformScale_;
+      int32_t segment = int32_t(position);
       segment = segment < lastSegment ? segment : lastSegment;
-      // The computed segment may be one off where rounding meets a breakpoint.
-      segment += int32_t(flat[2 * segment + 2] <= clamped) & int32_t(segment < lastSegment);
-      segment -= int32_t(flat[2 * segment] > clamped) & int32_t(segment > 0);
-      double level = flat[2 * segment + 1] + (clamped - flat[2 * segment]) * slopes[segment];
+      // Where rounding puts the position a hair across a breakpoint, the neighboring segment's
+      // line continues to it: the function is continuous there, so the level is still right.
+      double level = levels[segment] + (position - double(segment)) * rises[segment];
       level = value < first ? firstLevel : level;
       level = value >= last ? lastLevel : level;
       mapped[index] = float(level);

@@ -56,10 +56,11 @@ class IntensityTable {
   // tables with thousands of breakpoints (equalize) still cost O(1) per value.
   std::vector<uint32_t> cellSegment_;
   double cellScale_ = 0;
-  // Equally spaced breakpoints (equalize's bin centers): the segment is computed, then corrected
-  // by one either way, without a scan.
+  // Equally spaced breakpoints (equalize's bin centers): the segment and the position in it are
+  // computed, without a scan.
   bool uniform_ = false;
   double uniformScale_ = 0;
+  std::vector<double> uniformLevels_, uniformRises_;  // per segment: level at its start, rise across it
 };
 
 }  // namespace fathom
