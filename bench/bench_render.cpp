@@ -2,7 +2,7 @@
 // sample distance 0.5 voxel, all threads (FATHOM_THREADS to limit). The volume is read from
 // FATHOM_BENCH_VOLUME (256^3 u8 raw, as scripts/bench-render.sh writes it for VTK too) or
 // generated in code by the same formula. Steady-state frames: the renderer is built once, as an
-// interactive session keeps it.
+// interactive session keeps it. FATHOM_BENCH_SHADING=off renders unshaded, to see what shading costs.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -11,6 +11,7 @@
 #include <fstream>
 #include <memory>
 #include <optional>
+#include <string>
 
 #include "BenchVolume.h"
 #include "fathom/core/Parallel.h"
@@ -31,6 +32,7 @@ struct Fixture {
     auto field = std::make_shared<DenseField>(grid, bench::makeBenchVolume());
     ColoringSettings coloring;
     coloring.colormap = "viridis";
+    if (const char* shading = std::getenv("FATHOM_BENCH_SHADING")) coloring.shading = std::string(shading) != "off";
     coloring.range = std::array<double, 2>{0, 255};
     coloring.opacityPoints = {{0, 0}, {40, 0}, {255, 0.3}};  // the same table bench/peers/vtk_render.py uses
     renderer = std::make_unique<VolumeRenderer>(std::vector<RenderChannel>{{field, coloring, std::nullopt}});

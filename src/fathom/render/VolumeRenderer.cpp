@@ -1,12 +1,18 @@
 #include "fathom/render/VolumeRenderer.h"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <memory>
 #include <mutex>
 #include <string>
+
+#if defined(__SSE__)
+#include <immintrin.h>
+#endif
 
 #include "fathom/core/Error.h"
 #include "fathom/core/Parallel.h"
@@ -74,14 +80,26 @@ struct Lighting {
 
 // Blinn-Phong with a headlight (light and eye along the ray, so the half vector is the light
 // direction); two-sided, since the gradient's sign depends on which side is brighter.
+// 1/sqrt(x) for x > 0 to about 2e-7: the estimate and one Newton step, no square root and no
+// division on the way from a sample to its color.
+inline float inverseSqrt(float x) {
+#if defined(__SSE__)
+  float estimate = _mm_cvtss_f32(_mm_rsqrt_ss(_mm_set_ss(x)));
+  return estimate * (1.5f - 0.5f * x * estimate * estimate);
+#else
+  return 1.f / std::sqrt(x);
+#endif
+}
+
 inline void shade(float rgb[3], const float gradient[3], const float towardsEye[3], const Lighting& light) {
-  float magnitude = std::sqrt(gradient[0] * gradient[0] + gradient[1] * gradient[1] + gradient[2] * gradient[2]);
+  const float squared = gradient[0] * gradient[0] + gradient[1] * gradient[1] + gradient[2] * gradient[2];
   float cosine = 1;
-  if (magnitude > light.flatGradient)
-    cosine = std::fabs(gradient[0] * towardsEye[0] + gradient[1] * towardsEye[1] + gradient[2] * towardsEye[2]) /
-             magnitude;
+  if (squared > light.flatGradient * light.flatGradient)
+    cosine = std::min(std::fabs(gradient[0] * towardsEye[0] + gradient[1] * towardsEye[1] + gradient[2] * towardsEye[2]) *
+                          inverseSqrt(squared),
+                      1.f);
   float lit = light.ambient + light.diffuse * cosine;
-  float highlight = light.highlight[size_t(std::min(cosine, 1.f) * float(Lighting::kHighlightSteps - 1) + 0.5f)];
+  float highlight = light.highlight[size_t(cosine * float(Lighting::kHighlightSteps - 1) + 0.5f)];
   for (int c = 0; c < 3; ++c) rgb[c] = rgb[c] * lit + highlight;
 }
 
@@ -110,6 +128,12 @@ struct FrameSetup {
   int brickShift;
   int macroLevels = 0;
   std::vector<Index3> macroCounts;  // per BrickMap macro level 1..macroLevels
+  // dvr: per tile, whether this frame found it empty inside a brick that is not (kStepOver), so
+  // later rays step over it without its range, the table and the brick checks again. Which tiles
+  // are empty depends only on the table and the tiles' ranges, both fixed for a frame (a range
+  // only ever gets tighter), so the verdict holds for every ray of the frame.
+  static constexpr uint8_t kUndecided = 0, kStepOver = 1;
+  std::unique_ptr<std::atomic<uint8_t>[]> tileVerdicts;
   // Per visible channel:
   int channelCount = 0;
   BrickMap* maps[kMaxChannels];
@@ -256,6 +280,18 @@ class RayTracer {
       if (level == 0) return map.range(map.brickIndex(cell[0], cell[1], cell[2]), low, high);
       return map.macroRange(level, cell[0], cell[1], cell[2], low, high);
     });
+  }
+
+  // Whether this frame already found the tile skippable inside a brick that is not: then only the
+  // tile can be skipped, and the full decision (ranges, table, brick) need not be made again.
+  template <Mode mode>
+  bool knownStepOver(const int64_t tile[3], const float* best) const {
+    if constexpr (mode == Mode::Dvr) {
+      return frame_.tileVerdicts && frame_.tileVerdicts[size_t(frame_.maps[0]->tileIndex(tile[0], tile[1], tile[2]))].load(
+                                        std::memory_order_relaxed) == FrameSetup::kStepOver;
+    } else {
+      return false;
+    }
   }
 
   // Whether no sample whose voxels lie in the value ranges `rangeOf` gives can change the ray.
@@ -417,8 +453,17 @@ class RayTracer {
         stepWalk(walk);
         continue;
       }
-      float p[3] = {origin_[0] + direction_[0] * t, origin_[1] + direction_[1] * t, origin_[2] + direction_[2] * t};
       const int64_t* tile = walk.tile;
+      if (knownStepOver<mode>(tile, best)) {
+        const int64_t next = int64_t(std::floor(exit * frame_.inverseStep - offset_)) + 1;
+        if (next > k) {  // what the skip below does for such a tile, without deciding again
+          counters_.skipped += next - k;
+          k = next;
+          stepWalk(walk);
+          continue;
+        }
+      }
+      float p[3] = {origin_[0] + direction_[0] * t, origin_[1] + direction_[1] * t, origin_[2] + direction_[2] * t};
       // Skipping decides on what is known without computing (the tile's range once prepared,
       // otherwise the field's bound: empty space far from any structure is never computed);
       // sampling needs the tile prepared.
@@ -454,7 +499,13 @@ class RayTracer {
         // check first and the ray's way through it only when it is skippable.
         for (int level = 0; level <= frame_.macroLevels; ++level) {
           const int64_t cell[3] = {brick[0] >> level, brick[1] >> level, brick[2] >> level};
-          if (!canSkipCell<mode>(level, cell, best)) break;
+          if (!canSkipCell<mode>(level, cell, best)) {
+            if constexpr (mode == Mode::Dvr)
+              if (level == 0 && frame_.tileVerdicts)
+                frame_.tileVerdicts[size_t(frame_.maps[0]->tileIndex(tile[0], tile[1], tile[2]))].store(
+                    FrameSetup::kStepOver, std::memory_order_relaxed);
+            break;
+          }
           double cellExit = cellRegionExit(p, t, level, cell);
           if (cellExit < 0) break;
           skipTo = std::max(skipTo, cellExit);
@@ -810,6 +861,14 @@ Image VolumeRenderer::render(const RenderSettings& settings, RenderStats* stats,
   }
   if (frame.channelCount > 0) {
     frame.tileCounts = frame.maps[0]->tileCounts();
+    // Surface layers composite across skipped regions (their depth), so their rays decide per tile.
+    bool surfaceLayers = false;
+    for (int c = 0; c < frame.channelCount; ++c) surfaceLayers |= !frame.tables[c]->surfaceDepths().empty();
+    const size_t tiles = size_t(frame.tileCounts.product());
+    if (frame.mode == Mode::Dvr && !surfaceLayers) {
+      frame.tileVerdicts = std::make_unique<std::atomic<uint8_t>[]>(tiles);
+      for (size_t tile = 0; tile < tiles; ++tile) frame.tileVerdicts[tile].store(FrameSetup::kUndecided, std::memory_order_relaxed);
+    }
     frame.brickCounts = frame.maps[0]->counts();
     frame.brickSize = frame.maps[0]->brickSize();
     frame.brickShift = frame.maps[0]->brickShift();
