@@ -46,18 +46,23 @@ for b in json.load(open(f"{out}/fathom.json"))["benchmarks"]:
 itk = json.load(open(f"{out}/itk.json"))
 scipy = json.load(open(f"{out}/scipy.json"))
 memory = fathom.get("memory_pass", {}).get(threads)
+uncached = fathom.get("memory_pass_uncached", {}).get(threads)
+passes = ("memory_pass", "memory_pass_uncached")
 peer_names = {"laplacian_sharpen": "laplacian"}
-print(f"{'operation':<22}{'1 thread':>10}{str(threads)+' threads':>11}{'scaling':>9}{'x pass':>8}{'ITK':>9}{'ITK/f':>8}{'scipy':>9}{'scipy/f':>8}")
+print(f"{'operation':<22}{'1 thread':>10}{str(threads)+' threads':>11}{'scaling':>9}{'x pass':>8}{'x unc.':>8}{'ITK':>9}{'ITK/f':>8}{'scipy':>9}{'scipy/f':>8}")
 for name, times in fathom.items():
     one, all_ = times.get(1), times.get(threads, times.get(1))
     peer = peer_names.get(name, name)
     row = f"{name:<22}{one*1e3:>9.1f}m{all_*1e3:>10.1f}m{one/all_:>8.2f}x"
-    row += f"{all_/memory:>7.1f}x" if memory and name != "memory_pass" else f"{'':>8}"
+    row += f"{all_/memory:>7.1f}x" if memory and name not in passes else f"{'':>8}"
+    row += f"{all_/uncached:>7.1f}x" if uncached and name not in passes else f"{'':>8}"
     row += f"{itk[peer]*1e3:>8.0f}m{itk[peer]/all_:>7.1f}x" if peer in itk else f"{'':>17}"
     row += f"{scipy[peer]*1e3:>8.0f}m{scipy[peer]/all_:>7.1f}x" if peer in scipy else ""
     print(row)
 if "discrete_gaussian_sigma1.5" in itk:
     print(f"(ITK DiscreteGaussian sigma 1.5: {itk['discrete_gaussian_sigma1.5']*1e3:.0f} ms)")
 print("times in ms (m); ITK/f and scipy/f: how many times faster fathom is at all threads;")
-print("x pass: fathom's time over one parallel read+write pass of the volume (memory_pass)")
+print("x pass: fathom's time over one parallel read+write pass of the volume (memory_pass);")
+print("x unc.: over the same pass through buffers 16x larger, per 256^3 (memory_pass_uncached): where")
+print("the last-level cache holds a whole 256^3 volume, memory_pass measures that cache, this one memory")
 PY

@@ -127,6 +127,9 @@ class BrickMap {
   // `force` it never computes nor waits: the caller then differentiates directly.
   bool makeGradientTile(int64_t tx, int64_t ty, int64_t tz, bool force = false);
   const float* tileGradients(int64_t tile) { return gradients() + 3 * tile * kTileValues; }
+  // The same without the allocation check, for the ray caster's inner loop: valid once
+  // gradientReady(tile) (the tile's maker allocated the storage before publishing it).
+  const float* readyTileGradients(int64_t tile) const { return gradient_.get() + 3 * tile * kTileValues; }
   const float* gradients();  // allocated on first use; pages of tiles never shaded stay untouched
 
   void markTouched(int64_t brick) {

@@ -557,8 +557,9 @@ class RayTracer {
       for (int c = 0; c < channels; ++c) {
         values[c] = frame_.maps[c]->tileValues(tileIndex);
         if (needsGradient && (mode == Mode::Boundary || frame_.lighting[c].enabled)) {
-          frame_.maps[c]->makeGradientTile(tile[0], tile[1], tile[2], true);
-          gradients[c] = frame_.maps[c]->tileGradients(tileIndex);
+          BrickMap& map = *frame_.maps[c];
+          if (!map.gradientReady(tileIndex)) map.makeGradientTile(tile[0], tile[1], tile[2], true);
+          gradients[c] = map.readyTileGradients(tileIndex);
         }
       }
       const int64_t end = std::max(k + 1, int64_t(std::ceil(std::min(exit, double(tLast) + step) * frame_.inverseStep - offset_)));
