@@ -78,8 +78,6 @@ struct Lighting {
   }
 };
 
-// Blinn-Phong with a headlight (light and eye along the ray, so the half vector is the light
-// direction); two-sided, since the gradient's sign depends on which side is brighter.
 // 1/sqrt(x) for x > 0 to about 2e-7: the estimate and one Newton step, no square root and no
 // division on the way from a sample to its color.
 inline float inverseSqrt(float x) {
@@ -91,6 +89,8 @@ inline float inverseSqrt(float x) {
 #endif
 }
 
+// Blinn-Phong with a headlight (light and eye along the ray, so the half vector is the light
+// direction); two-sided, since the gradient's sign depends on which side is brighter.
 inline void shade(float rgb[3], const float gradient[3], const float towardsEye[3], const Lighting& light) {
   const float squared = gradient[0] * gradient[0] + gradient[1] * gradient[1] + gradient[2] * gradient[2];
   float cosine = 1;
@@ -282,16 +282,15 @@ class RayTracer {
     });
   }
 
-  // Whether this frame already found the tile skippable inside a brick that is not: then only the
-  // tile can be skipped, and the full decision (ranges, table, brick) need not be made again.
+  // Whether this frame already found the tile skippable inside a brick that is not (yet known to
+  // be): then only the tile can be skipped, and the full decision (ranges, table, brick) need not
+  // be made again. Only dvr keeps verdicts: mip's and minip's depend on the ray's extreme so far.
   template <Mode mode>
-  bool knownStepOver(const int64_t tile[3], const float* best) const {
-    if constexpr (mode == Mode::Dvr) {
+  bool knownStepOver(const int64_t tile[3]) const {
+    if constexpr (mode == Mode::Dvr)
       return frame_.tileVerdicts && frame_.tileVerdicts[size_t(frame_.maps[0]->tileIndex(tile[0], tile[1], tile[2]))].load(
                                         std::memory_order_relaxed) == FrameSetup::kStepOver;
-    } else {
-      return false;
-    }
+    return false;
   }
 
   // Whether no sample whose voxels lie in the value ranges `rangeOf` gives can change the ray.
@@ -454,7 +453,7 @@ class RayTracer {
         continue;
       }
       const int64_t* tile = walk.tile;
-      if (knownStepOver<mode>(tile, best)) {
+      if (knownStepOver<mode>(tile)) {
         const int64_t next = int64_t(std::floor(exit * frame_.inverseStep - offset_)) + 1;
         if (next > k) {  // what the skip below does for such a tile, without deciding again
           counters_.skipped += next - k;
