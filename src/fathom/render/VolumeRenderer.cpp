@@ -286,10 +286,10 @@ class RayTracer {
   // be): then only the tile can be skipped, and the full decision (ranges, table, brick) need not
   // be made again. Only dvr keeps verdicts: mip's and minip's depend on the ray's extreme so far.
   template <Mode mode>
-  bool knownStepOver(const int64_t tile[3]) const {
+  bool knownStepOver(int64_t tileIndex) const {
     if constexpr (mode == Mode::Dvr)
-      return frame_.tileVerdicts && frame_.tileVerdicts[size_t(frame_.maps[0]->tileIndex(tile[0], tile[1], tile[2]))].load(
-                                        std::memory_order_relaxed) == FrameSetup::kStepOver;
+      return frame_.tileVerdicts &&
+             frame_.tileVerdicts[size_t(tileIndex)].load(std::memory_order_relaxed) == FrameSetup::kStepOver;
     return false;
   }
 
@@ -453,7 +453,8 @@ class RayTracer {
         continue;
       }
       const int64_t* tile = walk.tile;
-      if (knownStepOver<mode>(tile)) {
+      const int64_t tileIndex = frame_.maps[0]->tileIndex(tile[0], tile[1], tile[2]);
+      if (knownStepOver<mode>(tileIndex)) {
         const int64_t next = int64_t(std::floor(exit * frame_.inverseStep - offset_)) + 1;
         if (next > k) {  // what the skip below does for such a tile, without deciding again
           counters_.skipped += next - k;
@@ -501,8 +502,7 @@ class RayTracer {
           if (!canSkipCell<mode>(level, cell, best)) {
             if constexpr (mode == Mode::Dvr)
               if (level == 0 && frame_.tileVerdicts)
-                frame_.tileVerdicts[size_t(frame_.maps[0]->tileIndex(tile[0], tile[1], tile[2]))].store(
-                    FrameSetup::kStepOver, std::memory_order_relaxed);
+                frame_.tileVerdicts[size_t(tileIndex)].store(FrameSetup::kStepOver, std::memory_order_relaxed);
             break;
           }
           double cellExit = cellRegionExit(p, t, level, cell);
@@ -551,7 +551,6 @@ class RayTracer {
       // Sampling after all (an iso ray resuming inside a region it skipped): the values are needed.
       if (!prepared)
         for (int c = 0; c < channels; ++c) frame_.maps[c]->prepareTile(tile[0], tile[1], tile[2], low[c], high[c]);
-      int64_t tileIndex = frame_.maps[0]->tileIndex(tile[0], tile[1], tile[2]);
       for (int axis = 0; axis < 3; ++axis) tileOrigin4_[axis] = float(tile[axis] * BrickMap::kTile);
       for (int c = 0; c < channels; ++c) {
         values[c] = frame_.maps[c]->tileValues(tileIndex);
