@@ -30,6 +30,10 @@ endif()
 # std::sqrt scalar (gradient_magnitude, shading), since a vector sqrt cannot set errno. Results
 # are unchanged: IEEE sqrt is exact either way.
 add_compile_options(-fno-math-errno)
+# Nothing tests floating-point exception flags either; with trapping math GCC will not turn a
+# comparison into a select (a comparison with NaN may raise a flag), so loops with clamps stay
+# scalar (equalize's table ran scalar). Values are unchanged: only the flags could differ.
+add_compile_options(-fno-trapping-math)
 if(FATHOM_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)

@@ -90,7 +90,11 @@ TEST(IntensityTable, LargeTablesAgreeWithLinearSearch) {
 // Equalize's tables are uniform: their rows take a vectorized path that computes the position
 // inside a segment instead of the distance from its breakpoint, so a value may round to the float
 // next to the per-value apply()'s, never further: at breakpoints, between them, outside, for NaN.
-TEST(IntensityTable, UniformTableRowsAgreeWithApplyToOneFloat) {
+// Equally spaced breakpoints (equalize's table) interpolate in float between float outputs,
+// 16 voxels at a time where the CPU allows: a row must give the bits of the one-value float
+// apply(), and stay within a few float steps of the double apply() (float rounding of the two
+// breakpoint outputs, their difference and one fused multiply-add).
+TEST(IntensityTable, UniformTableRowsMatchTheFloatApplyAndStayNearTheDoubleOne) {
   std::vector<IntensityTable::Point> points;
   std::mt19937 generator(5);
   std::uniform_real_distribution<double> level(-3, 7);
@@ -107,14 +111,18 @@ TEST(IntensityTable, UniformTableRowsAgreeWithApplyToOneFloat) {
   input.push_back(-std::numeric_limits<float>::infinity());
   std::vector<float> output(input.size());
   table.apply(input, output);
-  int64_t beyondOneFloat = 0;
+  // Outputs lie in [-3, 7]: 4 float steps at 7 is 4 * 2^-21.
+  const double tolerance = 4 * std::ldexp(1.0, -21);
+  int64_t differentBits = 0, far = 0;
+  double worst = 0;
   for (size_t index = 0; index + 3 < input.size(); ++index) {
-    const float expected = table.apply(input[index]);
-    const bool close = output[index] == expected || output[index] == std::nextafter(expected, 1e30f) ||
-                       output[index] == std::nextafter(expected, -1e30f);
-    beyondOneFloat += !close;
+    differentBits += output[index] != table.apply(input[index]);
+    const double error = std::fabs(double(output[index]) - table.apply(double(input[index])));
+    worst = std::max(worst, error);
+    far += error > tolerance;
   }
-  EXPECT_EQ(beyondOneFloat, 0);
+  EXPECT_EQ(differentBits, 0);
+  EXPECT_EQ(far, 0) << "worst " << worst;
   // In place (input and output the same span) gives the same.
   std::vector<float> inPlace = input;
   table.apply(inPlace, inPlace);

@@ -35,7 +35,10 @@ class IntensityTable {
   // The smallest interval holding apply(v) for every v in `input` (the table is piecewise linear:
   // its ends and the breakpoints inside decide).
   ValueBound bound(ValueBound input) const;
-  float apply(float value) const { return float(apply(double(value))); }
+  // For float data. Equally spaced breakpoints (equalize) interpolate in float between float
+  // outputs, exactly as apply() on a span does; the result may then differ from the double
+  // apply() by a few float steps of the segment's larger output.
+  float apply(float value) const { return uniform_ ? uniformValue(value) : float(apply(double(value))); }
   // output[i] = apply(input[i]); input and output may be the same span.
   void apply(std::span<const float> input, std::span<float> output) const;
   // The same for one row, on the calling thread (for kernels that are already parallel).
@@ -50,17 +53,20 @@ class IntensityTable {
   void applySmall(const float* input, float* output, int64_t count) const;
   void applyLarge(const float* input, float* output, int64_t count) const;
   void applyUniform(const float* input, float* output, int64_t count) const;
+  float uniformValue(float value) const;
   std::vector<Point> points_;
   std::vector<double> slopes_;  // slope of segment i (0 for a jump)
   // Uniform grid over [in.front, in.back] giving the first segment a cell can start in, so that
   // tables with thousands of breakpoints (equalize) still cost O(1) per value.
   std::vector<uint32_t> cellSegment_;
   double cellScale_ = 0;
-  // Equally spaced breakpoints (equalize's bin centers): the segment and the position in it are
-  // computed, without a scan.
+  // More than 16 equally spaced breakpoints (equalize's bin centers): the segment and the position
+  // in it are computed, without a scan.
   bool uniform_ = false;
   double uniformScale_ = 0;
-  std::vector<double> uniformLevels_, uniformRises_;  // per segment: level at its start, rise across it
+  // The breakpoints' outputs as floats: a segment's two ends are adjacent, so one 8-byte load
+  // (one gather lane) fetches both.
+  std::vector<float> uniformOutputs_;
 };
 
 }  // namespace fathom
