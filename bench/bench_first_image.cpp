@@ -3,9 +3,10 @@
 // benchmark's 256^3 volume, rendered 512x512 in dvr with shading: once with bench_render's
 // translucent table, once with opaque surfaces. For each evaluation mode a session renders once (cold), then the gaussian's sigma
 // changes (1.5 -> 1.8: the median stays cached, gaussian and sharpen must be recomputed) and the
-// time to the next image is measured; then again with a quarter-resolution preview first, as an
-// interactive view shows while a slider moves. "reconstruct" is reconstruct-then-render: the whole
-// chain's output, then the render. Usage: bench_first_image [--threads T] [--repeat R] [--mode M]
+// time to the next image is measured. Then it changes again (-> 2.1) and an interactive view's
+// sequence is timed: first the preview, the chain on the coarser level (Session::previewField)
+// rendered at half the image size, then the full image. "reconstruct" is reconstruct-then-render:
+// the whole chain's output, then the render. Usage: bench_first_image [--threads T] [--repeat R] [--mode M]
 // (M: one evaluation mode only, for profiling); prints text and one JSON line; times are medians
 // over R sessions.
 #include <algorithm>
@@ -36,7 +37,8 @@ double median(std::vector<double> values) {
 }
 
 struct Timings {
-  double cold = 0, edit = 0, preview = 0;
+  double cold = 0, edit = 0;
+  double preview = 0, refined = 0;  // the coarse level's image, then the full one (both from the edit)
   double editTouched = 0;  // fraction of the volume the edited image's rays touched
 };
 
@@ -61,21 +63,29 @@ Timings measure(const std::shared_ptr<const Volume>& volume, EvaluationMode mode
   settings.view.width = settings.view.height = 512;
   // One renderer for the session, as an interactive view keeps it: after each edit it starts over
   // on the session's new field and keeps its buffers.
-  std::optional<VolumeRenderer> renderer;
-  auto image = [&](int previewFactor, RenderStats* stats) {
+  std::optional<VolumeRenderer> renderer, coarseRenderer;
+  auto image = [&](RenderStats* stats) {
     if (!renderer) renderer.emplace(std::vector<RenderChannel>{{session.field(0), coloring, std::nullopt}});
     else renderer->replaceField(0, session.field(0));
-    return previewFactor > 1 ? renderer->renderPreview(settings, previewFactor, stats) : renderer->render(settings, stats);
+    return renderer->render(settings, stats);
+  };
+  // The coarse level has a quarter of the voxels across the image, so half the pixels show it all.
+  auto preview = [&] {
+    if (!coarseRenderer) coarseRenderer.emplace(std::vector<RenderChannel>{{session.previewField(0), coloring, std::nullopt}},
+                                                session.previewFactor());
+    else coarseRenderer->replaceField(0, session.previewField(0));
+    return coarseRenderer->renderPreview(settings, 2);
   };
   Timings timings;
   auto start = Clock::now();
-  image(1, nullptr);
+  preview();
+  image(nullptr);
   timings.cold = secondsSince(start);
 
   session.setStepParameter(1, "sigma", 1.8);
   start = Clock::now();
   RenderStats stats;
-  image(1, &stats);
+  image(&stats);
   timings.edit = secondsSince(start);
   timings.editTouched = double(stats.touchedVoxels) / double(stats.totalVoxels);
   if (std::getenv("FATHOM_BENCH_VERBOSE"))
@@ -84,8 +94,10 @@ Timings measure(const std::shared_ptr<const Volume>& volume, EvaluationMode mode
 
   session.setStepParameter(1, "sigma", 2.1);
   start = Clock::now();
-  image(4, nullptr);
+  preview();
   timings.preview = secondsSince(start);
+  image(nullptr);
+  timings.refined = secondsSince(start);
   return timings;
 }
 
@@ -115,26 +127,27 @@ int main(int argc, char** argv) {
   for (const auto& [table, opacity] : {std::pair{"translucent", &kTranslucent}, std::pair{"opaque", &kOpaque}}) {
     std::printf("%s (opacity points", table);
     for (const auto& point : *opacity) std::printf(" %g:%g", point[0], point[1]);
-    std::printf(")\n%-12s %10s %12s %16s %10s\n", "mode", "cold s", "after edit s", "preview (1/4) s", "touched");
+    std::printf(")\n%-12s %10s %12s %11s %16s %10s\n", "mode", "cold s", "after edit s", "preview s",
+                "then full image s", "touched");
     nlohmann::json& rows = results[table];
     for (const auto& [name, mode] : modes) {
       if (!only.empty() && only != name) continue;
-      std::vector<double> cold, edit, preview, touched;
+      std::vector<double> cold, edit, preview, refined, touched;
       for (int run = 0; run < repeat; ++run) {
         Timings timings = measure(volume, mode, *opacity);
         cold.push_back(timings.cold), edit.push_back(timings.edit), preview.push_back(timings.preview);
-        touched.push_back(timings.editTouched);
+        refined.push_back(timings.refined), touched.push_back(timings.editTouched);
       }
-      rows[name] = {{"cold_s", median(cold)}, {"edit_s", median(edit)}, {"preview_s", median(preview)},
-                    {"touched", median(touched)}};
-      std::printf("%-12s %10.3f %12.3f %16.3f %9.0f%%\n", name, median(cold), median(edit), median(preview),
-                  100 * median(touched));
+      rows[name] = {{"cold_s", median(cold)},       {"edit_s", median(edit)},      {"preview_s", median(preview)},
+                    {"refined_s", median(refined)}, {"touched", median(touched)}};
+      std::printf("%-12s %10.3f %12.3f %11.3f %16.3f %9.0f%%\n", name, median(cold), median(edit), median(preview),
+                  median(refined), 100 * median(touched));
     }
     if (!only.empty()) continue;
     double baseline = rows["reconstruct"]["edit_s"];
     rows["ratio_edit"] = baseline / double(rows["integrated"]["edit_s"]);
     rows["ratio_preview"] = baseline / double(rows["integrated"]["preview_s"]);
-    std::printf("first image after the edit, reconstruct-then-render / integrated: %.2fx (with a 1/4 preview: %.2fx)\n",
+    std::printf("reconstruct-then-render / integrated: full image after the edit %.2fx; first image (the preview) %.2fx\n",
                 double(rows["ratio_edit"]), double(rows["ratio_preview"]));
   }
   std::printf("%s\n", results.dump().c_str());

@@ -5,6 +5,7 @@
 
 #include "RenderTestSupport.h"
 #include "fathom/render/VolumeRenderer.h"
+#include "fathom/volume/Downsample.h"
 
 namespace fathom {
 namespace {
@@ -55,6 +56,47 @@ TEST(RenderAnalytic, DvrSphereOpacityFollowsBeerLambert) {
     }
   // Jittered sampling is unbiased: the errors average out.
   EXPECT_LT(std::fabs(errorSum / checked), 0.004);
+}
+
+// The same sphere on a level twice as coarse (the first picture after an edit): a renderer told
+// the level keeps the full volume's opacity per length, crop box and clip planes, so the opacity
+// still follows Beer-Lambert, and the left upper quarter is what remains of the crop (x < 31.5)
+// and the plane (z >= 31.5), both given in the full volume's indices.
+TEST(RenderAnalytic, PreviewLevelKeepsBeerLambertAndTheCrop) {
+  Volume volume = test::makeVolume(kDims, [](int64_t x, int64_t y, int64_t z) {
+    return std::clamp(kRadius - distanceFromCenter(double(x), double(y), double(z)) + 0.5, 0.0, 1.0);
+  });
+  Volume coarse = downsample(volume, 2);
+  ColoringSettings coloring;
+  coloring.range = std::array<double, 2>{0, 1};
+  constexpr double opacityPerVoxel = 0.05;
+  coloring.opacityPoints = {{0, 0}, {0.4995, 0}, {0.5005, opacityPerVoxel}, {1, opacityPerVoxel}};
+  coloring.shading = false;
+  RenderSettings settings = orthographicFront(kDims, kSize, kPixel);
+  settings.sampleDistance = 0.25;
+  settings.crop = std::array<double, 6>{-0.5, kCenter, -0.5, 63.5, -0.5, 63.5};
+  settings.clipPlanes = {{0, 0, 1, -kCenter}};
+  VolumeRenderer renderer({{test::denseField(coarse), coloring, std::nullopt}}, 2);
+  Image image = renderer.render(settings);
+
+  const double tau = -std::log(1 - opacityPerVoxel);
+  double errorSum = 0;
+  int checked = 0;
+  for (int py = 0; py < kSize; ++py)
+    for (int px = 0; px < kSize; ++px) {
+      auto [x, z] = frontPixelPosition(kDims, kSize, kPixel, px, py);
+      double d = std::hypot(x - kCenter, z - kCenter);
+      // Averaging 2^3 blocks widens the sphere's edge to about two voxels; the cuts are skipped too.
+      if (std::fabs(d - kRadius) < 2.0 || std::fabs(x - kCenter) < 1.5 || std::fabs(z - kCenter) < 1.5) continue;
+      const bool kept = x < kCenter && z > kCenter;
+      double chord = kept && d < kRadius ? 2 * std::sqrt(kRadius * kRadius - d * d) : 0;
+      double expected = 1 - std::exp(-tau * chord);
+      double actual = image.pixel(px, py)[3] / 255.0;
+      ASSERT_NEAR(actual, expected, 0.03) << "pixel " << px << "," << py << " d=" << d;
+      errorSum += actual - expected;
+      ++checked;
+    }
+  EXPECT_LT(std::fabs(errorSum / checked), 0.006);
 }
 
 TEST(RenderAnalytic, MipEqualsTheMaximumAlongEachRay) {

@@ -143,5 +143,25 @@ TEST(RenderEngine, ReplacingTheFieldGivesTheNewFieldsPicture) {
                ParameterError);
 }
 
+// Through a session and a chain, the preview level's picture is the full one at a coarser
+// resolution (RenderAnalytic.PreviewLevelKeepsBeerLambertAndTheCrop checks its opacities).
+TEST(RenderEngine, ThePreviewLevelShowsThePictureThatFollows) {
+  SessionOptions options;
+  options.mode = EvaluationMode::Integrated;
+  options.previewVoxels = 48 * 48 * 48;  // 80x72x64 previews at 2
+  RenderScene scene = makeRenderScene(blobs(), chain(), options);
+  ASSERT_EQ(scene.session->previewFactor(), 2);
+  scene.settings.view.width = scene.settings.view.height = 96;
+  for (const char* renderMode : {"dvr", "mip"}) {
+    scene.settings.mode = renderMode;
+    VolumeRenderer full(scene.channels);
+    VolumeRenderer preview(scene.previewChannels(), scene.session->previewFactor());
+    const Image image = full.render(scene.settings);
+    const ImageDifference close = compareImages(image, preview.render(scene.settings));
+    EXPECT_GT(close.ssim, 0.95) << renderMode;
+    EXPECT_LT(close.meanAbsoluteDifference, 1.0) << renderMode;
+  }
+}
+
 }  // namespace
 }  // namespace fathom

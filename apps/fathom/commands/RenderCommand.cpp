@@ -31,7 +31,7 @@ struct RenderArgs {
   std::optional<double> azimuth, elevation, zoom, gradientThreshold, sampleDistance, opacityScale, fieldOfView;
   std::vector<double> isoValues, range;
   std::optional<int> channel;
-  bool stats = false, force = false, indexAxes = false;
+  bool stats = false, force = false, indexAxes = false, preview = false;
   int turntable = 0;
   int jpegQuality = 90;
 };
@@ -97,7 +97,7 @@ int runRender(const RenderArgs& args) {
   if (args.channel && (*args.channel < 0 || *args.channel >= channels))
     throw ParameterError("--channel " + std::to_string(*args.channel) + ": " + args.input.path + " has " +
                          std::to_string(channels) + " channel(s)");
-  std::vector<RenderChannel> renderChannels = scene.channels;
+  std::vector<RenderChannel> renderChannels = args.preview ? scene.previewChannels() : scene.channels;
   for (int channel = 0; channel < channels; ++channel) {
     ColoringSettings& coloring = renderChannels[size_t(channel)].coloring;
     if (args.colormap) coloring.colormap = *args.colormap;
@@ -109,7 +109,7 @@ int runRender(const RenderArgs& args) {
   std::vector<bool> visible;
   for (const RenderChannel& channel : renderChannels) visible.push_back(channel.coloring.visible);
   auto prepareStart = std::chrono::steady_clock::now();
-  VolumeRenderer renderer(std::move(renderChannels));
+  VolumeRenderer renderer(std::move(renderChannels), args.preview ? scene.session->previewFactor() : 1);
   double setupSeconds = secondsSince(prepareStart);
 
   int frames = std::max(1, args.turntable);
@@ -140,6 +140,7 @@ int runRender(const RenderArgs& args) {
     stats["output"] = args.output;
     stats["mode"] = settings.mode;
     stats["evaluation"] = std::string(toString(options.mode));
+    if (args.preview) stats["preview_factor"] = scene.session->previewFactor();
     stats["image"] = {settings.view.width, settings.view.height};
     stats["frames"] = frames;
     stats["threads"] = threadCount();
@@ -150,9 +151,10 @@ int runRender(const RenderArgs& args) {
     stats["skipped_samples"] = total.skippedSamples;
     stats["samples_per_second"] = total.traceSeconds > 0 ? double(total.samples) / total.traceSeconds : 0.0;
     stats["fraction_touched"] = total.touchedFraction();
-    // What the engine computed for the rays, per visible channel and step.
+    // What the engine computed for the rays, per visible channel and step (the full level's
+    // session: a preview's level has an engine of its own).
     stats["engine"] = nlohmann::json::array();
-    for (int channel = 0; channel < channels; ++channel)
+    for (int channel = 0; channel < channels && !args.preview; ++channel)
       if (visible[size_t(channel)]) stats["engine"].push_back(toJson(scene.session->stats(channel)));
     std::cout << stats.dump(2) << "\n";
   }
@@ -201,6 +203,8 @@ void addRenderCommand(CLI::App& app, Action& action) {
   command->add_option("--jpeg-quality", args->jpegQuality, "JPEG quality 1..100 (default 90)")->check(CLI::Range(1, 100));
   command->add_flag("--index-axes", args->indexAxes,
                     "show the voxel index axes as stored, ignoring the file's orientation (direction cosines)");
+  command->add_flag("--preview", args->preview,
+                    "render the preview level: the volume downsampled (2x for 256^3), the chain's voxel lengths scaled");
   command->add_flag("--stats", args->stats, "print timings and work counts as JSON");
   command->add_flag("--force", args->force, "overwrite existing images");
   command->callback([args, &action] { action = [args] { return runRender(*args); }; });

@@ -19,7 +19,8 @@ const OperationInfo& DepthNormalize::describe() {
        ParamSpec{.name = "high", .type = ParamType::Number, .defaultValue = 99.0, .minimum = 50, .maximum = 100,
                  .unit = "percent", .help = "upper percentile of each slice (bright structures)"},
        ParamSpec{.name = "smoothing", .type = ParamType::Integer, .defaultValue = 5.0, .minimum = 1, .maximum = 255,
-                 .oddOnly = true, .unit = "slices", .help = "slices whose percentiles are averaged (noise in thin slices)"}}};
+                 .oddOnly = true, .unit = "slices", .voxelLength = true,
+                 .help = "slices whose percentiles are averaged (noise in thin slices)"}}};
   return info;
 }
 

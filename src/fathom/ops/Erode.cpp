@@ -12,7 +12,7 @@ const OperationInfo& Erode::describe() {
       OperationKind::Neighborhood,
       "grey-scale erode: minimum of the size x size x size neighborhood",
       {ParamSpec{.name = "size", .type = ParamType::Integer, .defaultValue = 3.0, .minimum = 1, .maximum = 31,
-                 .oddOnly = true, .unit = "voxels", .help = "edge length of the cube"}}};
+                 .oddOnly = true, .unit = "voxels", .voxelLength = true, .help = "edge length of the cube"}}};
   return info;
 }
 

@@ -13,7 +13,7 @@ constexpr double maximumSigma = 64;
 ParamSpec sigmaSpec(const char* name, const char* help) {
   return ParamSpec{.name = name, .type = ParamType::Number, .defaultValue = 1.0, .minimum = 0,
                    .maximum = maximumSigma, .minimumExclusive = true, .unit = "voxels (spacing units if physical)",
-                   .help = help, .optional = true};
+                   .voxelLength = true, .voxelLengthUnless = "physical", .help = help, .optional = true};
 }
 }  // namespace
 

@@ -42,7 +42,7 @@ const OperationInfo& MeanFilter::describe() {
       OperationKind::Neighborhood,
       "average of the size x size x size neighborhood (box filter)",
       {ParamSpec{.name = "size", .type = ParamType::Integer, .defaultValue = 3.0, .minimum = 1, .maximum = 31,
-                 .oddOnly = true, .unit = "voxels", .help = "edge length of the cube averaged"}}};
+                 .oddOnly = true, .unit = "voxels", .voxelLength = true, .help = "edge length of the cube averaged"}}};
   return info;
 }
 

@@ -20,7 +20,7 @@ const OperationInfo& Median::describe() {
       OperationKind::Neighborhood,
       "median of the size x size x size neighborhood (removes shot noise, keeps edges)",
       {ParamSpec{.name = "size", .type = ParamType::Integer, .defaultValue = 3.0, .minimum = 3, .maximum = 7,
-                 .oddOnly = true, .unit = "voxels", .help = "edge length of the cube: 3, 5 or 7"}}};
+                 .oddOnly = true, .unit = "voxels", .voxelLength = true, .help = "edge length of the cube: 3, 5 or 7"}}};
   return info;
 }
 

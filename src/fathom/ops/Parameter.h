@@ -30,6 +30,11 @@ struct ParamSpec {
   bool oddOnly = false;           // integer sizes of symmetric neighborhoods
   std::vector<std::string> choices;  // for Choice
   std::string unit;                  // "voxels", "intensity", "" for dimensionless
+  // A length in voxels (a kernel's size or sigma): on a level `f` times coarser (the preview
+  // of Session::previewField) it becomes length / f, unless the boolean parameter named by
+  // `voxelLengthUnless` is true (gaussian's `physical`: spacing units need no change).
+  bool voxelLength = false;
+  std::string voxelLengthUnless;
   std::string help;                  // one line
   // No default: absent unless given (ParamSet::has tells), for mutually exclusive alternatives
   // such as gaussian's sigma vs sigma_x/y/z. `defaultValue` then documents what absence means.

@@ -10,7 +10,7 @@ const OperationInfo& Unsharp::describe() {
       {ParamSpec{.name = "k", .type = ParamType::Number, .defaultValue = 2.0, .minimum = 0, .maximum = 16,
                  .help = "weight of the original volume"},
        ParamSpec{.name = "size", .type = ParamType::Integer, .defaultValue = 3.0, .minimum = 3, .maximum = 31,
-                 .oddOnly = true, .unit = "voxels", .help = "edge length of the mean filter's cube"}}};
+                 .oddOnly = true, .unit = "voxels", .voxelLength = true, .help = "edge length of the mean filter's cube"}}};
   return info;
 }
 

@@ -118,6 +118,15 @@ SourceInfo Engine::sourceInfo(int channel) {
   return info;
 }
 
+void Engine::setSourceRange(int channel, double min, double max) {
+  SourceInfo info;
+  info.grid = volume_->grid();
+  info.min = min;
+  info.max = max;
+  std::lock_guard lock(mutex_);
+  sources_[channel] = info;
+}
+
 std::shared_ptr<StepCounters> Engine::counters(uint64_t key) {
   std::lock_guard lock(mutex_);
   auto& slot = counters_[key];

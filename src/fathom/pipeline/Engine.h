@@ -34,6 +34,9 @@ class Engine {
 
   // Value range of a source channel (computed once), for the operations' SourceInfo.
   SourceInfo sourceInfo(int channel);
+  // Gives channel `channel` the value range of another volume it stands for (a coarser level
+  // keeps the full volume's), before any chain is built on it.
+  void setSourceRange(int channel, double min, double max);
 
   // A conservative value range of source channel `channel` over `box`, from the ranges of 8^3
   // cells made once per channel; false where a cell holds a non-finite value.

@@ -2,6 +2,8 @@
 
 #include "fathom/core/Error.h"
 #include "fathom/ops/OperationRegistry.h"
+#include "fathom/pipeline/CoarserLevel.h"
+#include "fathom/volume/Downsample.h"
 
 namespace fathom {
 
@@ -9,6 +11,9 @@ Session::Session(std::shared_ptr<const Volume> volume, TransferFunction transfer
     : engine_(std::make_shared<Engine>(std::move(volume), EngineOptions{options.memoryBudget, options.brickSize})),
       transferFunction_(std::move(transferFunction)),
       options_(options) {
+  if (options_.previewVoxels > 0)
+    while (engine_->volume().voxelCount() > options_.previewVoxels * int64_t(previewFactor_) * previewFactor_ * previewFactor_)
+      previewFactor_ *= 2;
   for (const auto& settings : transferFunction_.channels)
     if (settings.channel >= engine_->volume().channelCount())
       throw ParameterError("/channels: channel " + std::to_string(settings.channel) + " does not exist (the volume has " +
@@ -82,7 +87,11 @@ void Session::setMode(EvaluationMode mode) {
   supersede();
 }
 
-void Session::setMemoryBudget(uint64_t bytes) { engine_->setMemoryBudget(bytes); }
+void Session::setMemoryBudget(uint64_t bytes) {
+  engine_->setMemoryBudget(bytes);
+  std::lock_guard lock(previewMutex_);
+  if (preview_) preview_->setMemoryBudget(bytes / uint64_t(previewFactor_ * previewFactor_ * previewFactor_));
+}
 
 void Session::setExpectedFraction(double fraction) {
   std::lock_guard lock(mutex_);
@@ -91,8 +100,12 @@ void Session::setExpectedFraction(double fraction) {
 }
 
 void Session::cancel() {
-  std::lock_guard lock(mutex_);
-  supersede();
+  {
+    std::lock_guard lock(mutex_);
+    supersede();
+  }
+  std::lock_guard lock(previewMutex_);
+  if (preview_) preview_->cancel();
 }
 
 std::shared_ptr<const Evaluation> Session::evaluation(int channel) {
@@ -134,6 +147,47 @@ std::shared_ptr<Field> Session::field(int channel) {
   auto& slot = fields_[channel];
   if (!slot) slot = made;
   return slot;
+}
+
+std::shared_ptr<Session> Session::previewSession() {
+  std::lock_guard previewLock(previewMutex_);
+  if (preview_) return preview_;
+  TransferFunction transferFunction;
+  SessionOptions options;
+  {
+    std::lock_guard lock(mutex_);
+    transferFunction = transferFunction_;
+    options = options_;
+  }
+  const uint64_t cells = uint64_t(previewFactor_) * uint64_t(previewFactor_) * uint64_t(previewFactor_);
+  options.memoryBudget = (options.memoryBudget ? options.memoryBudget : defaultMemoryBudget()) / cells;
+  options.previewVoxels = 0;
+  auto coarse = std::make_shared<const Volume>(downsample(volume(), previewFactor_));
+  auto preview = std::make_shared<Session>(coarse, atCoarserLevel(transferFunction, previewFactor_), options);
+  // Window and threshold map the source's value range; averaging narrows it, so the level keeps
+  // the full volume's, and the preview's colors match the image that follows it.
+  for (int channel = 0; channel < volume().channelCount(); ++channel) {
+    const SourceInfo full = engine_->sourceInfo(channel);
+    preview->engine()->setSourceRange(channel, full.min, full.max);
+  }
+  preview_ = preview;
+  return preview_;
+}
+
+std::shared_ptr<Field> Session::previewField(int channel) {
+  if (previewFactor_ == 1) return field(channel);
+  std::shared_ptr<Session> preview = previewSession();
+  TransferFunction wanted;
+  EvaluationMode mode;
+  {
+    std::lock_guard lock(mutex_);
+    wanted = atCoarserLevel(transferFunction_, previewFactor_);
+    mode = options_.mode;
+  }
+  // Unchanged steps keep their cached bricks in the level's engine, as in this session's.
+  if (preview->transferFunction() != wanted) preview->setTransferFunction(std::move(wanted));
+  preview->setMode(mode);
+  return preview->field(channel);
 }
 
 void Session::evaluate(const Box& region, std::span<float> out, int channel) { evaluation(channel)->evaluate(region, out); }

@@ -29,6 +29,10 @@ struct SessionOptions {
   uint64_t memoryBudget = 0;       // bytes for all caches; 0 = defaultMemoryBudget()
   int brickSize = 32;
   double expectedFraction = 0.25;  // hybrid cost model: fraction of the output the consumer reads
+  // previewField's level: the volume downsampled by the smallest power of two that leaves at most
+  // this many voxels (128^3 by default: a 256^3 volume previews at 2, 512^3 at 4); 0 = no preview
+  // level (previewField gives field()).
+  int64_t previewVoxels = int64_t(1) << 21;
 };
 
 class Session {
@@ -57,6 +61,14 @@ class Session {
   std::shared_ptr<const Evaluation> evaluation(int channel = 0);
   // What the renderer samples (see Field.h / LazyField.h); the same object until the next edit.
   std::shared_ptr<Field> field(int channel = 0);
+  // The first picture after an edit, as a multi-resolution viewer shows its coarsest level while a
+  // slider moves: the same chain (voxel lengths scaled, see CoarserLevel.h) on the volume
+  // downsampled by previewFactor(), in the current mode. Its grid has the same physical frame, so
+  // a renderer of its own shows the same view. The level and its caches are made on the first
+  // call (one downsampling pass) and follow every edit; factor 1 gives field() itself.
+  std::shared_ptr<Field> previewField(int channel = 0);
+  int previewFactor() const { return previewFactor_; }
+
   // The chain's output over `region` into `out` (x fastest).
   void evaluate(const Box& region, std::span<float> out, int channel = 0);
 
@@ -65,6 +77,7 @@ class Session {
 
  private:
   void supersede();  // with mutex_ held
+  std::shared_ptr<Session> previewSession();
   std::vector<TransferStep>& editableSteps(int channel);
 
   std::shared_ptr<Engine> engine_;
@@ -74,6 +87,9 @@ class Session {
   std::shared_ptr<std::atomic<uint64_t>> generation_ = std::make_shared<std::atomic<uint64_t>>(0);
   std::map<int, std::shared_ptr<const Evaluation>> evaluations_;
   std::map<int, std::shared_ptr<Field>> fields_;
+  int previewFactor_ = 1;
+  std::mutex previewMutex_;  // guards preview_'s creation (a downsampling pass), never held with mutex_
+  std::shared_ptr<Session> preview_;
 };
 
 nlohmann::json toJson(const SessionStats& stats);

@@ -35,4 +35,10 @@ RenderScene makeRenderScene(std::shared_ptr<const Volume> volume, const Transfer
   return scene;
 }
 
+std::vector<RenderChannel> RenderScene::previewChannels() const {
+  std::vector<RenderChannel> preview = channels;
+  for (size_t channel = 0; channel < preview.size(); ++channel) preview[channel].field = session->previewField(int(channel));
+  return preview;
+}
+
 }  // namespace fathom

@@ -22,6 +22,10 @@ struct RenderScene {
   std::unique_ptr<Session> session;
   std::vector<RenderChannel> channels;  // one per channel of the volume; disabled ones not visible
   RenderSettings settings;              // the document's render section, or the defaults
+
+  // `channels` on the session's preview level (Session::previewField): the same colorings and
+  // colormap ranges, for a renderer of its own that shows the first picture after an edit.
+  std::vector<RenderChannel> previewChannels() const;
 };
 
 // Throws ParameterError naming the JSON path for bad coloring/render sections.

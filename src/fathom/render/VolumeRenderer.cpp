@@ -708,8 +708,9 @@ double secondsSince(std::chrono::steady_clock::time_point start) {
 
 }  // namespace
 
-VolumeRenderer::VolumeRenderer(std::vector<RenderChannel> channels) {
+VolumeRenderer::VolumeRenderer(std::vector<RenderChannel> channels, int levelFactor) : levelFactor_(levelFactor) {
   if (channels.empty()) throw ParameterError("nothing to render: no channels");
+  if (levelFactor < 1) throw ParameterError("level factor must be at least 1 (got " + std::to_string(levelFactor) + ")");
   if (channels.size() > size_t(kMaxChannels))
     throw ParameterError("at most " + std::to_string(kMaxChannels) + " channels render together");
   for (const RenderChannel& input : channels)
@@ -793,14 +794,18 @@ Image VolumeRenderer::render(const RenderSettings& settings, RenderStats* stats,
     frame.inverseTwoSpacing[axis] = float(0.5 / grid.spacing[axis]);
     frame.maxPosition[axis] = float(grid.dims[axis] - 1);
   }
+  // Index u of the full volume is index (u - shift) / levelFactor of this level (downsample()).
+  const double level = levelFactor_, shift = (level - 1) / 2;
   if (settings.crop) {
     const auto& crop = *settings.crop;
     for (int axis = 0; axis < 3; ++axis) {
-      frame.boxLow[axis] = std::max(frame.boxLow[axis], float(crop[size_t(2 * axis)]));
-      frame.boxHigh[axis] = std::min(frame.boxHigh[axis], float(crop[size_t(2 * axis + 1)]));
+      frame.boxLow[axis] = std::max(frame.boxLow[axis], float((crop[size_t(2 * axis)] - shift) / level));
+      frame.boxHigh[axis] = std::min(frame.boxHigh[axis], float((crop[size_t(2 * axis + 1)] - shift) / level));
     }
   }
-  frame.clipPlanes = settings.clipPlanes;
+  // a·u + d >= 0 with u = level·x + shift is a·x + (a·(shift, shift, shift) + d) / level >= 0.
+  for (const auto& plane : settings.clipPlanes)
+    frame.clipPlanes.push_back({plane[0], plane[1], plane[2], ((plane[0] + plane[1] + plane[2]) * shift + plane[3]) / level});
   if (settings.orientation && grid.hasOrientation()) {
     // The inverse of the direction cosines (columns: each index axis in world coordinates); they
     // are orthonormal in practice, the inverse keeps sheared ones right too.
@@ -819,7 +824,10 @@ Image VolumeRenderer::render(const RenderSettings& settings, RenderStats* stats,
   if (!(settings.sampleDistance > 0)) throw ParameterError("sample distance must be > 0");
   frame.step = float(settings.sampleDistance * smallest);
   frame.inverseStep = 1.0 / double(frame.step);
-  frame.ratio = float(settings.sampleDistance);
+  // Opacities are per smallest spacing of the full volume: a coarser level's samples lie
+  // levelFactor times as far apart in those units.
+  const double ratio = settings.sampleDistance * level;
+  frame.ratio = float(ratio);
   frame.jitter = settings.jitter;
   for (int i = 0; i < 4; ++i) frame.background[i] = float(std::clamp(settings.background[size_t(i)], 0.0, 1.0));
   for (double iso : settings.isoValues) frame.isoValues.push_back(float(iso));
@@ -828,7 +836,7 @@ Image VolumeRenderer::render(const RenderSettings& settings, RenderStats* stats,
   frame.attenuation = float(settings.attenuation);
   frame.correctedOpacity.resize(FrameSetup::kOpacitySteps);
   for (int i = 0; i < FrameSetup::kOpacitySteps; ++i)
-    frame.correctedOpacity[size_t(i)] = float(1 - std::pow(1 - double(i) / (FrameSetup::kOpacitySteps - 1), settings.sampleDistance));
+    frame.correctedOpacity[size_t(i)] = float(1 - std::pow(1 - double(i) / (FrameSetup::kOpacitySteps - 1), ratio));
 
   std::vector<ColorTable> rawTables, tables;
   std::vector<int> visible;

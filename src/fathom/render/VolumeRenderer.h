@@ -44,8 +44,12 @@ struct RenderStats {
 
 class VolumeRenderer {
  public:
-  // Throws ParameterError if there are no channels or their grids differ.
-  explicit VolumeRenderer(std::vector<RenderChannel> channels);
+  // Throws ParameterError if there are no channels or their grids differ. `levelFactor` > 1: the
+  // fields are a level of the volume that many times coarser (Session::previewField), and the
+  // settings keep the full volume's meaning: opacity per length and attenuation refer to its
+  // smallest spacing, crop box and clip planes to its voxel indices. Rays then take a sample per
+  // half coarse voxel, as many times fewer.
+  explicit VolumeRenderer(std::vector<RenderChannel> channels, int levelFactor = 1);
   ~VolumeRenderer();
   VolumeRenderer(const VolumeRenderer&) = delete;
   VolumeRenderer& operator=(const VolumeRenderer&) = delete;
@@ -71,6 +75,7 @@ class VolumeRenderer {
  private:
   struct Channel;
   std::vector<std::unique_ptr<Channel>> channels_;
+  int levelFactor_ = 1;
 };
 
 // One frame of one channel, for callers that render once.
