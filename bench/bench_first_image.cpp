@@ -5,7 +5,8 @@
 // changes (1.5 -> 1.8: the median stays cached, gaussian and sharpen must be recomputed) and the
 // time to the next image is measured. Then it changes again (-> 2.1) and an interactive view's
 // sequence is timed: first the preview, the chain on the coarser level (Session::previewField)
-// rendered at half the image size, then the full image. "reconstruct" is reconstruct-then-render:
+// rendered at half the image size, then the full image; then seven more changes with a preview
+// each, as while a slider is dragged (their median). "reconstruct" is reconstruct-then-render:
 // the whole chain's output, then the render. Usage: bench_first_image [--threads T] [--repeat R] [--mode M]
 // (M: one evaluation mode only, for profiling); prints text and one JSON line; times are medians
 // over R sessions.
@@ -39,6 +40,7 @@ double median(std::vector<double> values) {
 struct Timings {
   double cold = 0, edit = 0;
   double preview = 0, refined = 0;  // the coarse level's image, then the full one (both from the edit)
+  double dragPreview = 0;           // median preview while the slider moves on
   double editTouched = 0;  // fraction of the volume the edited image's rays touched
 };
 
@@ -70,11 +72,11 @@ Timings measure(const std::shared_ptr<const Volume>& volume, EvaluationMode mode
     return renderer->render(settings, stats);
   };
   // The coarse level has a quarter of the voxels across the image, so half the pixels show it all.
-  auto preview = [&] {
-    if (!coarseRenderer) coarseRenderer.emplace(std::vector<RenderChannel>{{session.previewField(0), coloring, std::nullopt}},
-                                                session.previewFactor());
-    else coarseRenderer->replaceField(0, session.previewField(0));
-    return coarseRenderer->renderPreview(settings, 2);
+  auto preview = [&](RenderStats* stats = nullptr) {
+    auto field = session.previewField(0);
+    if (!coarseRenderer) coarseRenderer.emplace(std::vector<RenderChannel>{{field, coloring, std::nullopt}}, session.previewFactor());
+    else coarseRenderer->replaceField(0, field);
+    return coarseRenderer->renderPreview(settings, 2, stats);
   };
   Timings timings;
   auto start = Clock::now();
@@ -94,10 +96,22 @@ Timings measure(const std::shared_ptr<const Volume>& volume, EvaluationMode mode
 
   session.setStepParameter(1, "sigma", 2.1);
   start = Clock::now();
-  preview();
+  RenderStats previewStats;
+  preview(&previewStats);
   timings.preview = secondsSince(start);
+  if (std::getenv("FATHOM_BENCH_VERBOSE"))
+    std::printf("preview: prepare %.3f s, trace %.3f s\n", previewStats.prepareSeconds, previewStats.traceSeconds);
   image(nullptr);
   timings.refined = secondsSince(start);
+  // A slider dragged on: previews only, one per step of the slider.
+  std::vector<double> drag;
+  for (int move = 1; move <= 7; ++move) {
+    session.setStepParameter(1, "sigma", 2.1 + 0.1 * move);
+    start = Clock::now();
+    preview();
+    drag.push_back(secondsSince(start));
+  }
+  timings.dragPreview = median(drag);
   return timings;
 }
 
@@ -127,28 +141,30 @@ int main(int argc, char** argv) {
   for (const auto& [table, opacity] : {std::pair{"translucent", &kTranslucent}, std::pair{"opaque", &kOpaque}}) {
     std::printf("%s (opacity points", table);
     for (const auto& point : *opacity) std::printf(" %g:%g", point[0], point[1]);
-    std::printf(")\n%-12s %10s %12s %11s %16s %10s\n", "mode", "cold s", "after edit s", "preview s",
-                "then full image s", "touched");
+    std::printf(")\n%-12s %10s %12s %11s %16s %16s %10s\n", "mode", "cold s", "after edit s", "preview s",
+                "then full image s", "preview (drag) s", "touched");
     nlohmann::json& rows = results[table];
     for (const auto& [name, mode] : modes) {
       if (!only.empty() && only != name) continue;
-      std::vector<double> cold, edit, preview, refined, touched;
+      std::vector<double> cold, edit, preview, refined, drag, touched;
       for (int run = 0; run < repeat; ++run) {
         Timings timings = measure(volume, mode, *opacity);
         cold.push_back(timings.cold), edit.push_back(timings.edit), preview.push_back(timings.preview);
-        refined.push_back(timings.refined), touched.push_back(timings.editTouched);
+        refined.push_back(timings.refined), drag.push_back(timings.dragPreview), touched.push_back(timings.editTouched);
       }
       rows[name] = {{"cold_s", median(cold)},       {"edit_s", median(edit)},      {"preview_s", median(preview)},
-                    {"refined_s", median(refined)}, {"touched", median(touched)}};
-      std::printf("%-12s %10.3f %12.3f %11.3f %16.3f %9.0f%%\n", name, median(cold), median(edit), median(preview),
-                  median(refined), 100 * median(touched));
+                    {"refined_s", median(refined)}, {"drag_preview_s", median(drag)}, {"touched", median(touched)}};
+      std::printf("%-12s %10.3f %12.3f %11.3f %16.3f %16.3f %9.0f%%\n", name, median(cold), median(edit), median(preview),
+                  median(refined), median(drag), 100 * median(touched));
     }
     if (!only.empty()) continue;
     double baseline = rows["reconstruct"]["edit_s"];
     rows["ratio_edit"] = baseline / double(rows["integrated"]["edit_s"]);
     rows["ratio_preview"] = baseline / double(rows["integrated"]["preview_s"]);
-    std::printf("reconstruct-then-render / integrated: full image after the edit %.2fx; first image (the preview) %.2fx\n",
-                double(rows["ratio_edit"]), double(rows["ratio_preview"]));
+    rows["ratio_drag_preview"] = baseline / double(rows["integrated"]["drag_preview_s"]);
+    std::printf("reconstruct-then-render / integrated: full image after the edit %.2fx; first image (the preview) %.2fx, "
+                "%.2fx while the slider moves on\n",
+                double(rows["ratio_edit"]), double(rows["ratio_preview"]), double(rows["ratio_drag_preview"]));
   }
   std::printf("%s\n", results.dump().c_str());
 }

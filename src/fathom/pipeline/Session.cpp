@@ -7,6 +7,17 @@
 
 namespace fathom {
 
+namespace {
+// Each step of the level is materialized whole (a few milliseconds), so the level needs room for
+// a few results per channel, not for every parameter value tried: a tight budget evicts the old
+// ones, and their freed memory serves the next edit's results without fresh pages (which cost
+// more than the kernels here). Never more than an eighth of the session's budget.
+uint64_t previewBudget(uint64_t sessionBudget, const Volume& level) {
+  const uint64_t share = (sessionBudget ? sessionBudget : defaultMemoryBudget()) / 8;
+  return std::min(share, 16 * level.memoryBytes());
+}
+}  // namespace
+
 Session::Session(std::shared_ptr<const Volume> volume, TransferFunction transferFunction, SessionOptions options)
     : engine_(std::make_shared<Engine>(std::move(volume), EngineOptions{options.memoryBudget, options.brickSize})),
       transferFunction_(std::move(transferFunction)),
@@ -90,7 +101,7 @@ void Session::setMode(EvaluationMode mode) {
 void Session::setMemoryBudget(uint64_t bytes) {
   engine_->setMemoryBudget(bytes);
   std::lock_guard lock(previewMutex_);
-  if (preview_) preview_->setMemoryBudget(bytes / uint64_t(previewFactor_ * previewFactor_ * previewFactor_));
+  if (preview_) preview_->setMemoryBudget(previewBudget(bytes, preview_->volume()));
 }
 
 void Session::setExpectedFraction(double fraction) {
@@ -149,6 +160,7 @@ std::shared_ptr<Field> Session::field(int channel) {
   return slot;
 }
 
+
 std::shared_ptr<Session> Session::previewSession() {
   std::lock_guard previewLock(previewMutex_);
   if (preview_) return preview_;
@@ -159,10 +171,9 @@ std::shared_ptr<Session> Session::previewSession() {
     transferFunction = transferFunction_;
     options = options_;
   }
-  const uint64_t cells = uint64_t(previewFactor_) * uint64_t(previewFactor_) * uint64_t(previewFactor_);
-  options.memoryBudget = (options.memoryBudget ? options.memoryBudget : defaultMemoryBudget()) / cells;
-  options.previewVoxels = 0;
   auto coarse = std::make_shared<const Volume>(downsample(volume(), previewFactor_));
+  options.memoryBudget = previewBudget(options.memoryBudget, *coarse);
+  options.previewVoxels = 0;
   auto preview = std::make_shared<Session>(coarse, atCoarserLevel(transferFunction, previewFactor_), options);
   // Window and threshold map the source's value range; averaging narrows it, so the level keeps
   // the full volume's, and the preview's colors match the image that follows it.
@@ -178,15 +189,17 @@ std::shared_ptr<Field> Session::previewField(int channel) {
   if (previewFactor_ == 1) return field(channel);
   std::shared_ptr<Session> preview = previewSession();
   TransferFunction wanted;
-  EvaluationMode mode;
   {
     std::lock_guard lock(mutex_);
     wanted = atCoarserLevel(transferFunction_, previewFactor_);
-    mode = options_.mode;
   }
-  // Unchanged steps keep their cached bricks in the level's engine, as in this session's.
+  // Every step materialized whole, whatever this session's mode: on a level this small a whole
+  // step costs a few milliseconds, less than computing it brick by brick, and an edit recomputes
+  // only the steps from the edited one on.
+  wanted.groups.clear();
+  for (int step = 0; step < int(wanted.steps.size()); ++step) wanted.groups.push_back({step});
   if (preview->transferFunction() != wanted) preview->setTransferFunction(std::move(wanted));
-  preview->setMode(mode);
+  preview->setMode(EvaluationMode::Hybrid);
   return preview->field(channel);
 }
 

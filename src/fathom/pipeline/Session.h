@@ -63,9 +63,11 @@ class Session {
   std::shared_ptr<Field> field(int channel = 0);
   // The first picture after an edit, as a multi-resolution viewer shows its coarsest level while a
   // slider moves: the same chain (voxel lengths scaled, see CoarserLevel.h) on the volume
-  // downsampled by previewFactor(), in the current mode. Its grid has the same physical frame, so
-  // a renderer of its own shows the same view. The level and its caches are made on the first
-  // call (one downsampling pass) and follow every edit; factor 1 gives field() itself.
+  // downsampled by previewFactor(), each step materialized whole (an edit recomputes the steps
+  // from the edited one on). Its grid has the same physical frame: a renderer of its own, told the
+  // factor (VolumeRenderer's levelFactor), shows the same view. The level and its caches are made
+  // on the first call (one downsampling pass), within an eighth of the memory budget, and follow
+  // every edit; factor 1 gives field() itself.
   std::shared_ptr<Field> previewField(int channel = 0);
   int previewFactor() const { return previewFactor_; }
 
