@@ -73,7 +73,9 @@ Timings measure(const std::shared_ptr<const Volume>& volume, EvaluationMode mode
   };
   // The coarse level has a quarter of the voxels across the image, so half the pixels show it all.
   auto preview = [&](RenderStats* stats = nullptr) {
+    auto fieldStart = Clock::now();
     auto field = session.previewField(0);
+    if (std::getenv("FATHOM_BENCH_VERBOSE")) std::printf("preview field %.3f s\n", secondsSince(fieldStart));
     if (!coarseRenderer) coarseRenderer.emplace(std::vector<RenderChannel>{{field, coloring, std::nullopt}}, session.previewFactor());
     else coarseRenderer->replaceField(0, field);
     return coarseRenderer->renderPreview(settings, 2, stats);

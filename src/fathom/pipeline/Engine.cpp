@@ -15,6 +15,7 @@ namespace fathom {
 Engine::Engine(std::shared_ptr<const Volume> volume, EngineOptions options)
     : volume_(std::move(volume)),
       brickSize_(options.brickSize),
+      buffers_(std::make_shared<BufferPool>(options.recycledVolumes)),
       cache_(options.memoryBudget ? options.memoryBudget : defaultMemoryBudget()) {
   if (!volume_ || volume_->channelCount() == 0) throw ParameterError("the engine needs a volume with at least one channel");
   if (brickSize_ < 4 || (brickSize_ & (brickSize_ - 1)) != 0)

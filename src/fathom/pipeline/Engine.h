@@ -8,6 +8,7 @@
 #include <memory>
 #include <mutex>
 
+#include "fathom/core/BufferPool.h"
 #include "fathom/ops/Operation.h"
 #include "fathom/pipeline/BrickCache.h"
 #include "fathom/pipeline/StepCounters.h"
@@ -18,6 +19,9 @@ namespace fathom {
 struct EngineOptions {
   uint64_t memoryBudget = 0;  // bytes for caches and materialized volumes; 0 = defaultMemoryBudget()
   int brickSize = 32;         // edge of the cached bricks (a power of two)
+  // Whole-volume results (reconstructed groups) whose last user let go, kept to be written over
+  // by the next ones (BufferPool); outside the budget, so 0 unless volumes are small.
+  size_t recycledVolumes = 0;
 };
 
 class Engine {
@@ -57,9 +61,13 @@ class Engine {
   // second caller waits), the result is kept for later evaluations.
   OperationPtr prepared(uint64_t key, const std::function<OperationPtr()>& make);
 
+  // Where whole-volume results come from: the recycled ones first (EngineOptions).
+  BufferPool& volumeBuffers() { return *buffers_; }
+
  private:
   std::shared_ptr<const Volume> volume_;
   int brickSize_;
+  std::shared_ptr<BufferPool> buffers_;
   BrickCache cache_;
 
   mutable std::mutex mutex_;  // guards the maps below (never held while computing)

@@ -301,7 +301,7 @@ std::shared_ptr<const std::vector<float>> Evaluation::reconstructIsolated(size_t
     if (op->isPointwise()) {
       if (!owned) {
         checkAllocation(uint64_t(count) * sizeof(float), "a reconstructed volume");
-        owned = makeLargeVector(size_t(count), current);
+        owned = engine_->volumeBuffers().take(size_t(count), current);
       }
       float* values = owned->data();
       parallelFor(0, count, 1 << 16, [&](int64_t begin, int64_t end) {
@@ -309,7 +309,7 @@ std::shared_ptr<const std::vector<float>> Evaluation::reconstructIsolated(size_t
       });
     } else {
       checkAllocation(uint64_t(count) * sizeof(float), "a reconstructed volume");
-      auto next = makeLargeVector(size_t(count));
+      auto next = engine_->volumeBuffers().take(size_t(count));  // compute() writes every voxel
       op->compute(ConstBlock{bounds, current}, Block{bounds, next->data()});
       owned = std::move(next);
     }

@@ -9,17 +9,20 @@ namespace fathom {
 
 namespace {
 // Each step of the level is materialized whole (a few milliseconds), so the level needs room for
-// a few results per channel, not for every parameter value tried: a tight budget evicts the old
-// ones, and their freed memory serves the next edit's results without fresh pages (which cost
-// more than the kernels here). Never more than an eighth of the session's budget.
-uint64_t previewBudget(uint64_t sessionBudget, const Volume& level) {
+// one chain's results and the next edit's, not for every parameter value tried: a tight budget
+// evicts the old ones as soon as an edit replaces them, and their memory (BufferPool) serves the
+// following edit without fresh pages, which cost more than the kernels here. Never more than an
+// eighth of the session's budget (materialized results may take half of a budget).
+size_t previewSteps(const TransferFunction& transferFunction) { return std::min<size_t>(transferFunction.steps.size(), 4); }
+uint64_t previewBudget(uint64_t sessionBudget, const Volume& level, size_t steps) {
   const uint64_t share = (sessionBudget ? sessionBudget : defaultMemoryBudget()) / 8;
-  return std::min(share, 16 * level.memoryBytes());
+  return std::min(share, 2 * (steps + 1) * level.memoryBytes());
 }
 }  // namespace
 
 Session::Session(std::shared_ptr<const Volume> volume, TransferFunction transferFunction, SessionOptions options)
-    : engine_(std::make_shared<Engine>(std::move(volume), EngineOptions{options.memoryBudget, options.brickSize})),
+    : engine_(std::make_shared<Engine>(std::move(volume),
+                                       EngineOptions{options.memoryBudget, options.brickSize, options.recycledVolumes})),
       transferFunction_(std::move(transferFunction)),
       options_(options) {
   if (options_.previewVoxels > 0)
@@ -101,7 +104,7 @@ void Session::setMode(EvaluationMode mode) {
 void Session::setMemoryBudget(uint64_t bytes) {
   engine_->setMemoryBudget(bytes);
   std::lock_guard lock(previewMutex_);
-  if (preview_) preview_->setMemoryBudget(previewBudget(bytes, preview_->volume()));
+  if (preview_) preview_->setMemoryBudget(previewBudget(bytes, preview_->volume(), previewSteps(preview_->transferFunction())));
 }
 
 void Session::setExpectedFraction(double fraction) {
@@ -172,9 +175,15 @@ std::shared_ptr<Session> Session::previewSession() {
     options = options_;
   }
   auto coarse = std::make_shared<const Volume>(downsample(volume(), previewFactor_));
-  options.memoryBudget = previewBudget(options.memoryBudget, *coarse);
+  const size_t steps = previewSteps(transferFunction);
+  options.memoryBudget = previewBudget(options.memoryBudget, *coarse, steps);
   options.previewVoxels = 0;
+  // The first chain and the first edit's results (an edit of step k recomputes steps k.. whole)
+  // find their memory faulted in already, made now with the level; later edits take the memory
+  // of the results they evicted.
+  options.recycledVolumes = 2 * steps + 2;
   auto preview = std::make_shared<Session>(coarse, atCoarserLevel(transferFunction, previewFactor_), options);
+  preview->engine()->volumeBuffers().reserve(size_t(coarse->voxelCount()), 2 * steps);
   // Window and threshold map the source's value range; averaging narrows it, so the level keeps
   // the full volume's, and the preview's colors match the image that follows it.
   for (int channel = 0; channel < volume().channelCount(); ++channel) {

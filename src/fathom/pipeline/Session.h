@@ -33,6 +33,7 @@ struct SessionOptions {
   // this many voxels (128^3 by default: a 256^3 volume previews at 2, 512^3 at 4); 0 = no preview
   // level (previewField gives field()).
   int64_t previewVoxels = int64_t(1) << 21;
+  size_t recycledVolumes = 0;  // EngineOptions::recycledVolumes (the preview level keeps a few)
 };
 
 class Session {
