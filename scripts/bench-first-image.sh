@@ -34,4 +34,10 @@ for row in map(json.loads, open(f"{work}/peer.jsonl")):
     print(f"{row['table']:<12}{integrated:13.3f}{reconstruct:14.3f}{row['edit_s']:12.2f}  ({row['filter_s']:.2f} + {row['render_s']:.2f}){'':<6}"
           f"{reconstruct / integrated:14.2f}x{row['edit_s'] / integrated:12.1f}x")
 print("ratio = the other's time / integrated time to the first full-size image after the edit")
+print(f"\n{'table':<12}{'preview s':>10}{'vs reconstruct':>15}{'vs scipy+VTK':>13}")
+for row in map(json.loads, open(f"{work}/peer.jsonl")):
+    ours = fathom[row["table"]]
+    preview = ours["integrated"]["preview_s"]
+    print(f"{row['table']:<12}{preview:10.3f}{ours['reconstruct']['edit_s'] / preview:14.2f}x{row['edit_s'] / preview:12.1f}x")
+print("the first picture after the edit: the preview level (Session::previewField), rendered at half size")
 PY

@@ -163,7 +163,6 @@ std::shared_ptr<Field> Session::field(int channel) {
   return slot;
 }
 
-
 std::shared_ptr<Session> Session::previewSession() {
   std::lock_guard previewLock(previewMutex_);
   if (preview_) return preview_;

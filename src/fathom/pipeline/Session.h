@@ -91,7 +91,7 @@ class Session {
   std::map<int, std::shared_ptr<const Evaluation>> evaluations_;
   std::map<int, std::shared_ptr<Field>> fields_;
   int previewFactor_ = 1;
-  std::mutex previewMutex_;  // guards preview_'s creation (a downsampling pass), never held with mutex_
+  std::mutex previewMutex_;  // guards preview_ (its creation is a downsampling pass); taken before mutex_, never while it is held
   std::shared_ptr<Session> preview_;
 };
 
