@@ -6,6 +6,7 @@
 #include "TestData.h"
 #include "fathom/io/VolumeIO.h"
 #include "fathom/render/Image.h"
+#include "fathom/render/ImageCompare.h"
 
 namespace fathom {
 namespace {
@@ -38,6 +39,33 @@ TEST(RenderCommand, WritesAnImageAndStats) {
   EXPECT_TRUE(stats["seconds"].contains("trace"));
   // Without --force an existing image is kept.
   EXPECT_EQ(test::runFathom("render '" + input.string() + "' -o '" + output.string() + "'", nullptr, &err), 2);
+}
+
+// A volume above the preview level's 128^3 voxels previews at half resolution, and the preview
+// shows the picture the full level gives.
+TEST(RenderCommand, PreviewRendersTheCoarserLevel) {
+  auto directory = test::temporaryDirectory("render-preview");
+  Volume volume = test::makeVolume({150, 140, 110}, [](int64_t x, int64_t y, int64_t z) {
+    double r2 = (x - 74.5) * (x - 74.5) + (y - 69.5) * (y - 69.5) + (z - 54.5) * (z - 54.5);
+    return 100 * std::exp(-r2 / 900);
+  });
+  volume.setStoredType(VoxelType::U8);
+  auto input = directory / "big-ball.nrrd";
+  writeVolume(volume, input);
+  const std::string common = "' --size 64x64 --step gaussian:sigma=2 --range 0,100 --stats";
+  std::string out, err;
+  ASSERT_EQ(test::runFathom("render '" + input.string() + "' -o '" + (directory / "full.png").string() + common, &out, &err), 0)
+      << err;
+  EXPECT_FALSE(nlohmann::json::parse(out).contains("preview_factor"));
+  ASSERT_EQ(test::runFathom("render '" + input.string() + "' -o '" + (directory / "preview.png").string() + common +
+                                " --preview",
+                            &out, &err),
+            0)
+      << err;
+  EXPECT_EQ(nlohmann::json::parse(out)["preview_factor"], 2);
+  const ImageDifference difference = compareImages(readPng(directory / "full.png"), readPng(directory / "preview.png"));
+  EXPECT_GT(difference.ssim, 0.95);
+  EXPECT_LT(difference.meanAbsoluteDifference, 2.0);
 }
 
 TEST(RenderCommand, TurntableWritesNumberedFrames) {
