@@ -21,41 +21,67 @@ double distanceFromCenter(double x, double y, double z) {
   return std::sqrt((x - kCenter) * (x - kCenter) + (y - kCenter) * (y - kCenter) + (z - kCenter) * (z - kCenter));
 }
 
-// A sphere of constant density seen orthographically: the opacity of a ray at distance d from the
-// center is 1 - exp(-tau * chord), chord = 2 sqrt(R^2 - d^2), with tau = -ln(1 - a) for the
-// table's opacity a per unit length.
-TEST(RenderAnalytic, DvrSphereOpacityFollowsBeerLambert) {
-  // The field's 0.5 level is the sphere (a clamped distance ramp is exact under trilinear
-  // interpolation away from the ramp's kinks), and opacity is a step at 0.5.
-  Volume volume = test::makeVolume(kDims, [](int64_t x, int64_t y, int64_t z) {
+// The field's 0.5 level is the sphere (a clamped distance ramp is exact under trilinear
+// interpolation away from the ramp's kinks).
+Volume sphereRamp() {
+  return test::makeVolume(kDims, [](int64_t x, int64_t y, int64_t z) {
     return std::clamp(kRadius - distanceFromCenter(double(x), double(y), double(z)) + 0.5, 0.0, 1.0);
   });
+}
+
+// Opacity a step at 0.5, `opacityPerVoxel` per unit length inside; no shading.
+ColoringSettings stepOpacity(double opacityPerVoxel) {
   ColoringSettings coloring;
   coloring.range = std::array<double, 2>{0, 1};
-  constexpr double opacityPerVoxel = 0.05;
   coloring.opacityPoints = {{0, 0}, {0.4995, 0}, {0.5005, opacityPerVoxel}, {1, opacityPerVoxel}};
   coloring.shading = false;
-  RenderSettings settings = orthographicFront(kDims, kSize, kPixel);
-  settings.sampleDistance = 0.25;
-  Image image = renderField(test::denseField(volume), coloring, settings);
+  return coloring;
+}
 
+// Each checked pixel's opacity against 1 - exp(-tau * chord) of the sphere, tau = -ln(1 - a):
+// how many are off by more than `tolerance`, and the mean error. `kept(x, z)`: the pixel's ray is
+// inside the crop and clip planes; `skipped(x, z, d)`: it straddles an edge (d from the center).
+struct SphereCheck {
+  int wrong = 0;
+  double meanError = 0;
+};
+template <class Kept, class Skipped>
+SphereCheck checkBeerLambert(const Image& image, double opacityPerVoxel, double tolerance, Kept kept, Skipped skipped) {
   const double tau = -std::log(1 - opacityPerVoxel);
+  SphereCheck check;
   double errorSum = 0;
   int checked = 0;
   for (int py = 0; py < kSize; ++py)
     for (int px = 0; px < kSize; ++px) {
       auto [x, z] = frontPixelPosition(kDims, kSize, kPixel, px, py);
       double d = std::hypot(x - kCenter, z - kCenter);
-      if (std::fabs(d - kRadius) < 1.0) continue;  // the silhouette, where a pixel straddles the edge
-      double chord = d < kRadius ? 2 * std::sqrt(kRadius * kRadius - d * d) : 0;
-      double expected = 1 - std::exp(-tau * chord);
-      double actual = image.pixel(px, py)[3] / 255.0;
-      ASSERT_NEAR(actual, expected, 0.02) << "pixel " << px << "," << py << " d=" << d;
-      errorSum += actual - expected;
+      if (skipped(x, z, d)) continue;
+      double chord = kept(x, z) && d < kRadius ? 2 * std::sqrt(kRadius * kRadius - d * d) : 0;
+      double error = image.pixel(px, py)[3] / 255.0 - (1 - std::exp(-tau * chord));
+      check.wrong += std::fabs(error) > tolerance;
+      errorSum += error;
       ++checked;
     }
+  check.meanError = errorSum / checked;
+  return check;
+}
+
+// A sphere of constant density seen orthographically: the opacity of a ray at distance d from the
+// center is 1 - exp(-tau * chord), chord = 2 sqrt(R^2 - d^2), with tau = -ln(1 - a) for the
+// table's opacity a per unit length.
+TEST(RenderAnalytic, DvrSphereOpacityFollowsBeerLambert) {
+  Volume volume = sphereRamp();
+  constexpr double opacityPerVoxel = 0.05;
+  ColoringSettings coloring = stepOpacity(opacityPerVoxel);
+  RenderSettings settings = orthographicFront(kDims, kSize, kPixel);
+  settings.sampleDistance = 0.25;
+  Image image = renderField(test::denseField(volume), coloring, settings);
+  // The silhouette is skipped, where a pixel straddles the edge.
+  SphereCheck check = checkBeerLambert(image, opacityPerVoxel, 0.02, [](double, double) { return true; },
+                                       [](double, double, double d) { return std::fabs(d - kRadius) < 1.0; });
+  EXPECT_EQ(check.wrong, 0);
   // Jittered sampling is unbiased: the errors average out.
-  EXPECT_LT(std::fabs(errorSum / checked), 0.004);
+  EXPECT_LT(std::fabs(check.meanError), 0.004);
 }
 
 // The same sphere on a level twice as coarse (the first picture after an edit): a renderer told
@@ -63,40 +89,23 @@ TEST(RenderAnalytic, DvrSphereOpacityFollowsBeerLambert) {
 // still follows Beer-Lambert, and the left upper quarter is what remains of the crop (x < 31.5)
 // and the plane (z >= 31.5), both given in the full volume's indices.
 TEST(RenderAnalytic, PreviewLevelKeepsBeerLambertAndTheCrop) {
-  Volume volume = test::makeVolume(kDims, [](int64_t x, int64_t y, int64_t z) {
-    return std::clamp(kRadius - distanceFromCenter(double(x), double(y), double(z)) + 0.5, 0.0, 1.0);
-  });
-  Volume coarse = downsample(volume, 2);
-  ColoringSettings coloring;
-  coloring.range = std::array<double, 2>{0, 1};
+  Volume coarse = downsample(sphereRamp(), 2);
   constexpr double opacityPerVoxel = 0.05;
-  coloring.opacityPoints = {{0, 0}, {0.4995, 0}, {0.5005, opacityPerVoxel}, {1, opacityPerVoxel}};
-  coloring.shading = false;
+  ColoringSettings coloring = stepOpacity(opacityPerVoxel);
   RenderSettings settings = orthographicFront(kDims, kSize, kPixel);
   settings.sampleDistance = 0.25;
   settings.crop = std::array<double, 6>{-0.5, kCenter, -0.5, 63.5, -0.5, 63.5};
   settings.clipPlanes = {{0, 0, 1, -kCenter}};
   VolumeRenderer renderer({{test::denseField(coarse), coloring, std::nullopt}}, 2);
   Image image = renderer.render(settings);
-
-  const double tau = -std::log(1 - opacityPerVoxel);
-  double errorSum = 0;
-  int checked = 0;
-  for (int py = 0; py < kSize; ++py)
-    for (int px = 0; px < kSize; ++px) {
-      auto [x, z] = frontPixelPosition(kDims, kSize, kPixel, px, py);
-      double d = std::hypot(x - kCenter, z - kCenter);
-      // Averaging 2^3 blocks widens the sphere's edge to about two voxels; the cuts are skipped too.
-      if (std::fabs(d - kRadius) < 2.0 || std::fabs(x - kCenter) < 1.5 || std::fabs(z - kCenter) < 1.5) continue;
-      const bool kept = x < kCenter && z > kCenter;
-      double chord = kept && d < kRadius ? 2 * std::sqrt(kRadius * kRadius - d * d) : 0;
-      double expected = 1 - std::exp(-tau * chord);
-      double actual = image.pixel(px, py)[3] / 255.0;
-      ASSERT_NEAR(actual, expected, 0.03) << "pixel " << px << "," << py << " d=" << d;
-      errorSum += actual - expected;
-      ++checked;
-    }
-  EXPECT_LT(std::fabs(errorSum / checked), 0.006);
+  // Averaging 2^3 blocks widens the sphere's edge to about two voxels; the cuts are skipped too.
+  SphereCheck check = checkBeerLambert(
+      image, opacityPerVoxel, 0.03, [](double x, double z) { return x < kCenter && z > kCenter; },
+      [](double x, double z, double d) {
+        return std::fabs(d - kRadius) < 2.0 || std::fabs(x - kCenter) < 1.5 || std::fabs(z - kCenter) < 1.5;
+      });
+  EXPECT_EQ(check.wrong, 0);
+  EXPECT_LT(std::fabs(check.meanError), 0.006);
 }
 
 TEST(RenderAnalytic, MipEqualsTheMaximumAlongEachRay) {
