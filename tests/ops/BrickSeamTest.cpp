@@ -37,6 +37,7 @@ INSTANTIATE_TEST_SUITE_P(
                       SeamCase{"depth_normalize", {{"smoothing", 3.0}}},
                       SeamCase{"gaussian", {{"sigma", 1.5}}},
                       SeamCase{"gaussian", {{"sigma_x", 0.6}, {"sigma_y", 2.2}, {"sigma_z", 1.0}}},
+                      SeamCase{"mean", {{"size", 3.0}}},
                       SeamCase{"mean", {{"size", 5.0}}},
                       SeamCase{"median", {{"size", 3.0}}},
                       SeamCase{"median", {{"size", 5.0}}},

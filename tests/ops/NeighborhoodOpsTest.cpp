@@ -90,6 +90,31 @@ TEST(MeanOp, EqualsTheDirectAverageOnNoise) {
   });
 }
 
+// scipy's uniform_filter with size 3: three 1D passes z, y, x, each summing in double and
+// rounding to float32; the mean is exactly those bits (a row width that no vector length divides).
+TEST(MeanOp, SizeThreeGivesTheBitsOfThreeRoundedPasses) {
+  Volume volume = makeNoiseVolume({37, 13, 9}, 11);
+  auto op = makeOp("mean", {{"size", 3.0}}, volume);
+  auto result = computeWhole(*op, volume);
+  const Index3 d = volume.dims();
+  std::vector<float> current(volume.channel(0).begin(), volume.channel(0).end());
+  for (int axis : {2, 1, 0}) {
+    std::vector<float> next(current.size());
+    forEachVoxel(volume, [&](int64_t x, int64_t y, int64_t z) {
+      auto at = [&](int64_t offset) {
+        Index3 p{x, y, z};
+        p[axis] = std::clamp<int64_t>(p[axis] + offset, 0, d[axis] - 1);
+        return double(current[size_t(volume.grid().index(p.x, p.y, p.z))]);
+      };
+      next[size_t(volume.grid().index(x, y, z))] = float((at(-1) + at(0) + at(1)) * (1.0 / 3.0));
+    });
+    current = std::move(next);
+  }
+  int64_t differentBits = 0;
+  for (size_t index = 0; index < current.size(); ++index) differentBits += result[index] != current[index];
+  EXPECT_EQ(differentBits, 0);
+}
+
 TEST(MedianOp, RemovesAnIsolatedSpikeAndKeepsAStep) {
   Volume volume = makeVolume({9, 9, 9}, [](int64_t x, int64_t y, int64_t z) {
     if (x == 4 && y == 4 && z == 4) return 1000.0;

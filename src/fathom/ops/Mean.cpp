@@ -1,7 +1,9 @@
 #include "fathom/ops/Mean.h"
 
 #include <algorithm>
+#include <vector>
 
+#include "fathom/core/Parallel.h"
 #include "fathom/ops/LinePass.h"
 
 namespace fathom {
@@ -33,6 +35,59 @@ void meanRowAnySize(const float* const* tapRows, int64_t taps, float* out, int64
     }
     for (int64_t i = 0; i < count; ++i) out[start + i] = float(sums[i] * reciprocal);
   }
+}
+// Size 3, the common case, converting each value to double once per pass instead of once per
+// tap: the z pass writes its rows, already rounded to float, as doubles into the ring, the y pass
+// reads them without converting and writes its row the same way for the x pass. The arithmetic is
+// meanRow<3>'s in every pass (double sums in tap order, one multiplication, rounding to float
+// between passes), so the bits are the same.
+template <class FinishRow>
+void meanOfThreeCubed(const ConstBlock& input, const Block& output, double reciprocal, const FinishRow& finishRow) {
+  const Box& in = input.box;
+  const Box& out = output.box;
+  if (out.empty()) return;
+  const int64_t inWidth = in.size().x, width = out.size().x;
+  parallelFor(out.lower.z, out.upper.z, 1, [&](int64_t z0, int64_t z1) {
+    // Per-thread rows reused across calls, as detail::scratch keeps them (fresh pages cost more
+    // than the pass), in double; this body is a leaf task, so no thread re-enters them.
+    thread_local std::vector<double> ringStorage, paddedStorage;
+    if (ringStorage.size() < size_t(3 * inWidth)) ringStorage.resize(size_t(3 * inWidth));
+    if (paddedStorage.size() < size_t(width + 2)) paddedStorage.resize(size_t(width + 2));
+    double* ring = ringStorage.data();
+    double* padded = paddedStorage.data();
+    auto slot = [&](int64_t y) { return ring + ((y - in.lower.y) % 3) * inWidth; };
+    auto clampRow = [&](int64_t row) { return std::clamp(row, in.lower.y, in.upper.y - 1); };
+    // Input x of padded[i] is out.lower.x - 1 + i, clamped to the input row.
+    const int64_t start = out.lower.x - 1 - in.lower.x;
+    const int64_t inside0 = std::clamp<int64_t>(-start, 0, width + 2);
+    const int64_t inside1 = std::clamp<int64_t>(inWidth - start, inside0, width + 2);
+    for (int64_t z = z0; z < z1; ++z) {
+      const float* taps[3];
+      int64_t next = clampRow(out.lower.y - 1);  // the next input row the z pass has not done yet
+      for (int64_t y = out.lower.y; y < out.upper.y; ++y) {
+        for (const int64_t last = clampRow(y + 1); next <= last; ++next) {
+          for (int64_t d = 0; d < 3; ++d) taps[d] = &input.at(in.lower.x, next, std::clamp(z + d - 1, in.lower.z, in.upper.z - 1));
+          double* row = slot(next);
+          const float *below = taps[0], *here = taps[1], *above = taps[2];
+#pragma GCC ivdep
+          for (int64_t i = 0; i < inWidth; ++i)
+            row[i] = double(float((double(below[i]) + double(here[i]) + double(above[i])) * reciprocal));
+        }
+        const double *south = slot(clampRow(y - 1)), *middle = slot(y), *north = slot(clampRow(y + 1));
+        double* inside = padded + inside0;
+        const int64_t first = start + inside0;
+#pragma GCC ivdep
+        for (int64_t i = 0; i < inside1 - inside0; ++i)
+          inside[i] = double(float((south[first + i] + middle[first + i] + north[first + i]) * reciprocal));
+        std::fill(padded, padded + inside0, padded[inside0]);
+        std::fill(padded + inside1, padded + width + 2, padded[inside1 - 1]);
+        float* target = &output.at(out.lower.x, y, z);
+#pragma GCC ivdep
+        for (int64_t i = 0; i < width; ++i) target[i] = float((padded[i] + padded[i + 1] + padded[i + 2]) * reciprocal);
+        finishRow(y, z, target, width);
+      }
+    }
+  });
 }
 }  // namespace
 
@@ -74,6 +129,11 @@ void MeanFilter::compute(const ConstBlock& input, const Block& output, const Row
       }
     };
   };
+  if (taps == 3) {
+    if (finishRow) meanOfThreeCubed(input, output, reciprocal, finishRow);
+    else meanOfThreeCubed(input, output, reciprocal, [](int64_t, int64_t, float*, int64_t) {});
+    return;
+  }
   if (finishRow)
     detail::separablePasses(input, output, radius(), kernelFor, finishRow);
   else
