@@ -36,6 +36,7 @@ void meanRowAnySize(const float* const* tapRows, int64_t taps, float* out, int64
     for (int64_t i = 0; i < count; ++i) out[start + i] = float(sums[i] * reciprocal);
   }
 }
+
 // Size 3, the common case, converting each value to double once per pass instead of once per
 // tap: the z pass writes its rows, already rounded to float, as doubles into the ring, the y pass
 // reads them without converting and writes its row the same way for the x pass. The arithmetic is
