@@ -71,7 +71,8 @@ Timings measure(const std::shared_ptr<const Volume>& volume, EvaluationMode mode
     else renderer->replaceField(0, session.field(0));
     return renderer->render(settings, stats);
   };
-  // The coarse level has a quarter of the voxels across the image, so half the pixels show it all.
+  // The coarse level has half the voxels along each axis, so an image of half the width and height
+  // shows all of them.
   auto preview = [&](RenderStats* stats = nullptr) {
     auto fieldStart = Clock::now();
     auto field = session.previewField(0);
