@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "fathom/core/Parallel.h"
+#include "fathom/ops/Lanes.h"
 #include "fathom/ops/RowPadding.h"
 #include "fathom/ops/Scratch.h"
 
@@ -39,19 +40,9 @@ Diffusion::Diffusion(ParamSet params, const SourceInfo&)
 }
 
 namespace {
-// 16 voxels along x in one register (GCC vector extension). Every voxel, whatever its position
-// in a row, goes through this one code path, so the compiler cannot round a brick's edge voxels
-// differently from the whole volume's (an auto-vectorized loop's scalar remainder may contract
-// multiply-adds differently from its vector body).
-constexpr int lanes = 16;
-using Lanes = float __attribute__((vector_size(lanes * sizeof(float))));
+using detail::Lanes;
+using detail::lanes;
 using IntLanes = int32_t __attribute__((vector_size(lanes * sizeof(int32_t))));
-
-inline Lanes load(const float* source) {
-  Lanes value;
-  std::memcpy(&value, source, sizeof value);
-  return value;
-}
 
 // exp(x) for x <= 0: 2^n · p(r) with n = round(x / ln2) (by the 1.5·2^23 trick, which also
 // leaves n in the low mantissa bits), r = x - n·ln2 in [-ln2/2, ln2/2] (ln2 in two parts) and a
@@ -114,10 +105,10 @@ void diffuseSlice(const float* below, const float* here, const float* above, con
           sources[k] = tail + k * lanes;
         }
       }
-      const Lanes value = load(padded + 1 + x0);
-      Lanes sum = flux<Exponential>(load(padded + x0) - value, inverseKSquared);
-      sum += flux<Exponential>(load(padded + 2 + x0) - value, inverseKSquared);
-      for (int k = 0; k < 4; ++k) sum += flux<Exponential>(load(sources[k]) - value, inverseKSquared);
+      const Lanes value = detail::loadLanes(padded + 1 + x0);
+      Lanes sum = flux<Exponential>(detail::loadLanes(padded + x0) - value, inverseKSquared);
+      sum += flux<Exponential>(detail::loadLanes(padded + 2 + x0) - value, inverseKSquared);
+      for (int k = 0; k < 4; ++k) sum += flux<Exponential>(detail::loadLanes(sources[k]) - value, inverseKSquared);
       const Lanes next = value + dt * sum;
       if (valid == lanes) {
         std::memcpy(result + x0, &next, sizeof next);

@@ -9,6 +9,7 @@
 #endif
 
 #include "fathom/core/Parallel.h"
+#include "fathom/ops/Lanes.h"
 #include "fathom/ops/Scratch.h"
 
 namespace fathom {
@@ -23,17 +24,12 @@ const OperationInfo& GradientMagnitude::describe() {
 GradientMagnitude::GradientMagnitude(ParamSet params, const SourceInfo&) { params_ = std::move(params); }
 
 namespace {
-// 16 voxels along x in one register (GCC vector extension). The y and x kernels run on registers:
-// the x neighbors of a lane come from shuffling the chunks on either side, so the three
-// y-filtered rows are never stored and reloaded (that pass was bound by loads and stores).
-constexpr int64_t lanes = 16;
-using Lanes = float __attribute__((vector_size(lanes * sizeof(float))));
-
-inline Lanes load(const float* source) {
-  Lanes value;
-  std::memcpy(&value, source, sizeof value);
-  return value;
-}
+// The y and x kernels run on registers (Lanes.h): the x neighbors of a lane come from shuffling
+// the chunks on either side, so the three y-filtered rows are never stored and reloaded (that
+// pass was bound by loads and stores).
+using detail::Lanes;
+using detail::lanes;
+using detail::loadLanes;
 
 // Each lane's left and right neighbor along x, given the chunks before and after.
 inline Lanes leftNeighbors(Lanes before, Lanes here) {
@@ -103,8 +99,8 @@ void GradientMagnitude::compute(const ConstBlock& input, const Block& output) co
                     *bNorth = ring + (3 + slotOf(north)) * ringWidth;
         auto yFilter = [&](int64_t chunk) {
           const int64_t i = chunk * lanes;
-          const Lanes south = load(aSouth + i), here = load(aHere + i), north = load(aNorth + i);
-          const Lanes bS = load(bSouth + i), bH = load(bHere + i), bN = load(bNorth + i);
+          const Lanes south = loadLanes(aSouth + i), here = loadLanes(aHere + i), north = loadLanes(aNorth + i);
+          const Lanes bS = loadLanes(bSouth + i), bH = loadLanes(bHere + i), bN = loadLanes(bNorth + i);
           return YFiltered{south + 2 * here + north, north - south, bS + 2 * bH + bN};
         };
         float* target = &output.at(out.lower.x, y, z);

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "fathom/core/Parallel.h"
+#include "fathom/ops/Lanes.h"
 #include "fathom/ops/RowPadding.h"
 #include "fathom/ops/Scratch.h"
 
@@ -25,10 +26,8 @@ const OperationInfo& Median::describe() {
 }
 
 namespace {
-constexpr int lanes = 16;
-// 16 voxels along x in one register (GCC vector extension: the compiler cannot prove that two
-// slots of a plain array never alias, and would not vectorize the lane loop).
-using Lanes = float __attribute__((vector_size(lanes * sizeof(float))));
+using detail::Lanes;  // Lanes.h: the compiler cannot prove that slots of a plain array never alias
+using detail::lanes;
 
 inline Lanes minimum(Lanes a, Lanes b) {
 #ifdef __AVX512F__
