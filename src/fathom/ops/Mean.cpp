@@ -1,16 +1,16 @@
 #include "fathom/ops/Mean.h"
 
 #include <algorithm>
-#include <vector>
 
 #include "fathom/core/Parallel.h"
 #include "fathom/ops/LinePass.h"
+#include "fathom/ops/Scratch.h"
 
 namespace fathom {
 namespace {
 // The sums run in double, tap after tap in the same order for every size. A fixed tap count keeps
 // each sum in a register (one load per tap and voxel, one store per voxel); any other size goes
-// through a chunk of sums in memory.
+// through a chunk of sums in memory. Size 3 has passes of its own (meanOfThreeCubed).
 template <int Taps>
 void meanRow(const float* const* tapRows, float* __restrict out, int64_t width, double reciprocal) {
   const float* rows[Taps];
@@ -40,8 +40,9 @@ void meanRowAnySize(const float* const* tapRows, int64_t taps, float* out, int64
 // Size 3, the common case, converting each value to double once per pass instead of once per
 // tap: the z pass writes its rows, already rounded to float, as doubles into the ring, the y pass
 // reads them without converting and writes its row the same way for the x pass. The arithmetic is
-// meanRow<3>'s in every pass (double sums in tap order, one multiplication, rounding to float
-// between passes), so the bits are the same.
+// meanRow's in every pass (double sums in tap order, one multiplication, rounding to float
+// between passes), so the bits are those of the generic passes. Its rows are scratch (Scratch.h):
+// this body is a leaf task.
 template <class FinishRow>
 void meanOfThreeCubed(const ConstBlock& input, const Block& output, double reciprocal, const FinishRow& finishRow) {
   const Box& in = input.box;
@@ -49,13 +50,8 @@ void meanOfThreeCubed(const ConstBlock& input, const Block& output, double recip
   if (out.empty()) return;
   const int64_t inWidth = in.size().x, width = out.size().x;
   parallelFor(out.lower.z, out.upper.z, 1, [&](int64_t z0, int64_t z1) {
-    // Per-thread rows reused across calls, as detail::scratch keeps them (fresh pages cost more
-    // than the pass), in double; this body is a leaf task, so no thread re-enters them.
-    thread_local std::vector<double> ringStorage, paddedStorage;
-    if (ringStorage.size() < size_t(3 * inWidth)) ringStorage.resize(size_t(3 * inWidth));
-    if (paddedStorage.size() < size_t(width + 2)) paddedStorage.resize(size_t(width + 2));
-    double* ring = ringStorage.data();
-    double* padded = paddedStorage.data();
+    double* ring = detail::scratch<double>(detail::ScratchSlot::Ring, size_t(3 * inWidth));
+    double* padded = detail::scratch<double>(detail::ScratchSlot::Row, size_t(width + 2));
     auto slot = [&](int64_t y) { return ring + ((y - in.lower.y) % 3) * inWidth; };
     auto clampRow = [&](int64_t row) { return std::clamp(row, in.lower.y, in.upper.y - 1); };
     // Input x of padded[i] is out.lower.x - 1 + i, clamped to the input row.
@@ -121,20 +117,17 @@ void MeanFilter::compute(const ConstBlock& input, const Block& output, const Row
   // one double ulp, which survives the rounding to float about once in 2^29 voxels, and a vector
   // of double divisions is the slowest instruction of the pass.
   const double reciprocal = 1.0 / double(size_);
-  auto kernelFor = [&](int) {
-    return [taps, reciprocal](const float* const* tapRows, float* out, int64_t width) {
-      switch (taps) {
-        case 3: return meanRow<3>(tapRows, out, width, reciprocal);
-        case 5: return meanRow<5>(tapRows, out, width, reciprocal);
-        default: return meanRowAnySize(tapRows, taps, out, width, reciprocal);
-      }
-    };
-  };
   if (taps == 3) {
     if (finishRow) meanOfThreeCubed(input, output, reciprocal, finishRow);
     else meanOfThreeCubed(input, output, reciprocal, [](int64_t, int64_t, float*, int64_t) {});
     return;
   }
+  auto kernelFor = [&](int) {
+    return [taps, reciprocal](const float* const* tapRows, float* out, int64_t width) {
+      if (taps == 5) return meanRow<5>(tapRows, out, width, reciprocal);
+      meanRowAnySize(tapRows, taps, out, width, reciprocal);
+    };
+  };
   if (finishRow)
     detail::separablePasses(input, output, radius(), kernelFor, finishRow);
   else

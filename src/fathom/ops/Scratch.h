@@ -12,10 +12,12 @@ namespace fathom::detail {
 
 enum class ScratchSlot { Row, RowB, RowC, Ring, Count };
 
-// A buffer of at least `count` floats, private to the calling thread until it asks for the same
-// slot again. Contents are unspecified.
-inline float* scratch(ScratchSlot slot, size_t count) {
-  thread_local std::array<std::vector<float>, size_t(ScratchSlot::Count)> buffers;
+// A buffer of at least `count` values of type T (float, or double for kernels that keep double
+// rows), private to the calling thread until it asks for the same slot and type again. Contents
+// are unspecified.
+template <class T = float>
+T* scratch(ScratchSlot slot, size_t count) {
+  thread_local std::array<std::vector<T>, size_t(ScratchSlot::Count)> buffers;
   auto& buffer = buffers[size_t(slot)];
   if (buffer.size() < count) buffer.resize(count);
   return buffer.data();
