@@ -11,6 +11,7 @@
 #include <thread>
 #include <vector>
 
+#include "fathom/core/Memory.h"
 #include "fathom/core/Parallel.h"
 #include "fathom/ops/OperationRegistry.h"
 
@@ -22,9 +23,12 @@ int64_t edge() {
   return text ? std::atoll(text) : 256;
 }
 
+// Every buffer here comes from assignLarge, as the volumes and results of the engine do, so that
+// the operations and the memory passes they are compared with run on the same kind of pages.
 const std::vector<float>& noiseVolume() {
   static const std::vector<float> values = [] {
-    std::vector<float> result(size_t(edge() * edge() * edge()));
+    std::vector<float> result;
+    assignLarge(result, size_t(edge() * edge() * edge()));
     std::mt19937 generator(42);
     std::uniform_real_distribution<float> distribution(0.0f, 1000.0f);
     for (float& value : result) value = distribution(generator);
@@ -43,7 +47,8 @@ void runOperation(benchmark::State& state, std::string name, ParamMap params) {
   auto op = createOperation(name, params, source, "bench (" + name + ")");
   ConstBlock input{boxOf(dims), noiseVolume().data()};
   if (op->needsWholeInput()) op->prepare(input);
-  std::vector<float> output(noiseVolume().size());
+  std::vector<float> output;
+  assignLarge(output, noiseVolume().size());
   Block target{boxOf(dims), output.data()};
   for (auto _ : state) {
     op->compute(input, target);
@@ -70,7 +75,8 @@ void threadArgs(benchmark::internal::Benchmark* bench) {
 void memoryPass(benchmark::State& state) {
   ThreadLimit limit(int(state.range(0)));
   const std::vector<float>& input = noiseVolume();
-  std::vector<float> output(input.size());
+  std::vector<float> output;
+  assignLarge(output, input.size());
   const int64_t slice = edge() * edge();
   for (auto _ : state) {
     parallelFor(0, edge(), 1, [&](int64_t z0, int64_t z1) {
@@ -91,7 +97,10 @@ void memoryPassUncached(benchmark::State& state) {
   constexpr int64_t factor = 16;
   const int64_t chunk = edge() * edge();
   const int64_t count = chunk * edge() * factor;
-  std::vector<float> input(size_t(count), 1.0f), output(size_t(count), 0.0f);
+  std::vector<float> input, output;
+  assignLarge(input, size_t(count));
+  assignLarge(output, size_t(count));
+  std::fill(input.begin(), input.end(), 1.0f);
   for (auto _ : state) {
     auto start = std::chrono::steady_clock::now();
     parallelFor(0, count / chunk, 1, [&](int64_t c0, int64_t c1) {

@@ -111,18 +111,23 @@ TEST(IntensityTable, UniformTableRowsMatchTheFloatApplyAndStayNearTheDoubleOne) 
   input.push_back(-std::numeric_limits<float>::infinity());
   std::vector<float> output(input.size());
   table.apply(input, output);
-  // Outputs lie in [-3, 7]: 4 float steps at 7 is 4 * 2^-21.
-  const double tolerance = 4 * std::ldexp(1.0, -21);
+  // The float position resolves the input to float steps of the table's largest breakpoint
+  // (|in| up to 1503: steps of 2^-13): the level may be that of an input 3 such steps away, plus
+  // 4 float steps of the output (levels in [-3, 7]: 4 * 2^-21).
+  const double inputSteps = 3 * std::ldexp(1.0, -13), outputSteps = 4 * std::ldexp(1.0, -21);
   int64_t differentBits = 0, far = 0;
   double worst = 0;
   for (size_t index = 0; index + 3 < input.size(); ++index) {
     differentBits += output[index] != table.apply(input[index]);
-    const double error = std::fabs(double(output[index]) - table.apply(double(input[index])));
-    worst = std::max(worst, error);
-    far += error > tolerance;
+    const double value = input[index], exact = table.apply(value);
+    const double reach = std::max(std::fabs(table.apply(value - inputSteps) - exact),
+                                  std::fabs(table.apply(value + inputSteps) - exact));
+    const double error = std::fabs(double(output[index]) - exact);
+    worst = std::max(worst, error - reach);
+    far += error > reach + outputSteps;
   }
   EXPECT_EQ(differentBits, 0);
-  EXPECT_EQ(far, 0) << "worst " << worst;
+  EXPECT_EQ(far, 0) << "worst excess over the input's reach " << worst;
   // In place (input and output the same span) gives the same.
   std::vector<float> inPlace = input;
   table.apply(inPlace, inPlace);

@@ -47,7 +47,9 @@ IntensityTable::IntensityTable(std::vector<Point> points) : points_(std::move(po
     for (size_t index = 0; index < points_.size() && uniform_; ++index)
       uniform_ = std::fabs(points_[index][0] - (points_.front()[0] + step * double(index))) <= 1e-9 * span;
     if (uniform_) {
-      uniformScale_ = 1.0 / step;
+      uniformFirst_ = float(points_.front()[0]);
+      uniformLast_ = float(points_.back()[0]);
+      uniformScale_ = float(1.0 / step);
       uniformOutputs_.resize(points_.size());
       for (size_t index = 0; index < points_.size(); ++index) uniformOutputs_[index] = float(points_[index][1]);
     }
@@ -167,40 +169,32 @@ void IntensityTable::applyLarge(const float* __restrict input, float* __restrict
 void IntensityTable::applyUniform(const float* input, float* output, int64_t count) const {
   int64_t index = 0;
 #ifdef __AVX512F__
-  const double first = points_.front()[0], last = points_.back()[0];
+  const float first = uniformFirst_, last = uniformLast_, scale = uniformScale_;
   const float firstLevel = float(points_.front()[1]), lastLevel = float(points_.back()[1]);
   const int32_t lastSegment = int32_t(points_.size()) - 2;
   const float* outputs = uniformOutputs_.data();
-  // 16 voxels at a time. The position in the table is computed in double (a float position near
-  // 4096 bins would lose 12 bits of the fraction); a segment's two ends come with one 8-byte
-  // gather lane. Gathers are the cost here, and this halves the lanes gathered per voxel.
-  const __m512d firstV = _mm512_set1_pd(first), lastV = _mm512_set1_pd(last), scaleV = _mm512_set1_pd(uniformScale_);
-  const __m256i lastSegmentV = _mm256_set1_epi32(lastSegment);
+  // 16 voxels at a time, all in float: a segment's two ends come with one 8-byte gather lane, and
+  // gathers are the cost here. A position in double (as this loop once had) bought nothing the
+  // input's own float steps keep: the error stays within what 3 float steps of the table's
+  // largest breakpoint make, and the position's conversions cost a quarter of the time.
+  const __m512 firstV = _mm512_set1_ps(first), lastV = _mm512_set1_ps(last), scaleV = _mm512_set1_ps(scale);
+  const __m512i lastSegmentV = _mm512_set1_epi32(lastSegment);
   const __m512i lowLanes = _mm512_setr_epi32(0, 2, 4, 6, 8, 10, 12, 14, 16, 18, 20, 22, 24, 26, 28, 30);
   const __m512i highLanes = _mm512_setr_epi32(1, 3, 5, 7, 9, 11, 13, 15, 17, 19, 21, 23, 25, 27, 29, 31);
-  // Eight voxels: their segments' two ends (as float pairs), the fractions, and which lie below
-  // the first or at or above the last breakpoint (compared in double, as uniformValue does).
-  auto half = [&](__m256 values, __m256& fraction, __mmask8& below, __mmask8& beyond) {
-    const __m512d value = _mm512_cvtps_pd(values);
-    below = _mm512_cmp_pd_mask(value, firstV, _CMP_LT_OQ);
-    beyond = _mm512_cmp_pd_mask(value, lastV, _CMP_GE_OQ);
-    const __m512d position = _mm512_mul_pd(_mm512_sub_pd(_mm512_min_pd(_mm512_max_pd(value, firstV), lastV), firstV), scaleV);
-    const __m256i segment = _mm256_min_epi32(_mm512_cvttpd_epi32(position), lastSegmentV);
-    fraction = _mm512_cvtpd_ps(_mm512_sub_pd(position, _mm512_cvtepi32_pd(segment)));
-    return _mm512_castpd_ps(_mm512_i32gather_pd(segment, reinterpret_cast<const double*>(outputs), 4));
-  };
   for (; index + 16 <= count; index += 16) {
     const __m512 value = _mm512_loadu_ps(input + index);
-    __m256 fractionLow, fractionHigh;
-    __mmask8 belowLow, belowHigh, beyondLow, beyondHigh;
-    const __m512 pairsLow = half(_mm512_castps512_ps256(value), fractionLow, belowLow, beyondLow);
-    const __m512 pairsHigh = half(_mm512_extractf32x8_ps(value, 1), fractionHigh, belowHigh, beyondHigh);
+    const __mmask16 below = _mm512_cmp_ps_mask(value, firstV, _CMP_LT_OQ);
+    const __mmask16 beyond = _mm512_cmp_ps_mask(value, lastV, _CMP_GE_OQ);
+    const __m512 position = _mm512_mul_ps(_mm512_sub_ps(_mm512_min_ps(_mm512_max_ps(value, firstV), lastV), firstV), scaleV);
+    const __m512i segment = _mm512_min_epi32(_mm512_cvttps_epi32(position), lastSegmentV);
+    const __m512 fraction = _mm512_sub_ps(position, _mm512_cvtepi32_ps(segment));
+    const __m512 pairsLow = _mm512_castpd_ps(_mm512_i32gather_pd(_mm512_castsi512_si256(segment), reinterpret_cast<const double*>(outputs), 4));
+    const __m512 pairsHigh = _mm512_castpd_ps(_mm512_i32gather_pd(_mm512_extracti32x8_epi32(segment, 1), reinterpret_cast<const double*>(outputs), 4));
     const __m512 start = _mm512_permutex2var_ps(pairsLow, lowLanes, pairsHigh);
     const __m512 end = _mm512_permutex2var_ps(pairsLow, highLanes, pairsHigh);
-    const __m512 fraction = _mm512_insertf32x8(_mm512_castps256_ps512(fractionLow), fractionHigh, 1);
     __m512 level = _mm512_fmadd_ps(fraction, _mm512_sub_ps(end, start), start);
-    level = _mm512_mask_blend_ps(__mmask16(belowLow | (belowHigh << 8)), level, _mm512_set1_ps(firstLevel));
-    level = _mm512_mask_blend_ps(__mmask16(beyondLow | (beyondHigh << 8)), level, _mm512_set1_ps(lastLevel));
+    level = _mm512_mask_blend_ps(below, level, _mm512_set1_ps(firstLevel));
+    level = _mm512_mask_blend_ps(beyond, level, _mm512_set1_ps(lastLevel));
     level = _mm512_mask_blend_ps(_mm512_cmp_ps_mask(value, value, _CMP_UNORD_Q), level, value);  // NaN stays NaN
     _mm512_storeu_ps(output + index, level);
   }
@@ -210,19 +204,17 @@ void IntensityTable::applyUniform(const float* input, float* output, int64_t cou
 
 // The same steps as the vector loop above, one value at a time, so that both give the same bits.
 float IntensityTable::uniformValue(float value) const {
-  const double first = points_.front()[0], last = points_.back()[0];
+  const float first = uniformFirst_, last = uniformLast_;
   const int32_t lastSegment = int32_t(points_.size()) - 2;
   // Written so that NaN clamps to the first breakpoint (std::max would keep it, and index with it).
-  double clamped = value >= first ? double(value) : first;
+  float clamped = value >= first ? value : first;
   clamped = clamped <= last ? clamped : last;
-  const double position = (clamped - first) * uniformScale_;
+  const float position = (clamped - first) * uniformScale_;
   const int32_t segment = std::min(int32_t(position), lastSegment);
   const float start = uniformOutputs_[size_t(segment)], end = uniformOutputs_[size_t(segment) + 1];
-  // Where rounding puts the position a hair across a breakpoint, the neighboring segment's line
-  // continues to it: the function is continuous there, so the level is still right.
-  float level = std::fma(float(position - double(segment)), end - start, start);
-  level = double(value) < first ? float(points_.front()[1]) : level;
-  level = double(value) >= last ? float(points_.back()[1]) : level;
+  float level = std::fma(position - float(segment), end - start, start);
+  level = value < first ? float(points_.front()[1]) : level;
+  level = value >= last ? float(points_.back()[1]) : level;
   return value != value ? value : level;
 }
 

@@ -35,9 +35,10 @@ class IntensityTable {
   // The smallest interval holding apply(v) for every v in `input` (the table is piecewise linear:
   // its ends and the breakpoints inside decide).
   ValueBound bound(ValueBound input) const;
-  // For float data. Equally spaced breakpoints (equalize) interpolate in float between float
-  // outputs, exactly as apply() on a span does; the result may then differ from the double
-  // apply() by a few float steps of the segment's larger output.
+  // For float data. Equally spaced breakpoints (equalize) find the segment and interpolate in
+  // float, exactly as apply() on a span does; the result then differs from the double apply() by
+  // no more than moving the input 3 float steps of the largest breakpoint (|in|) would make,
+  // plus a few float steps of the output.
   float apply(float value) const { return uniform_ ? uniformValue(value) : float(apply(double(value))); }
   // output[i] = apply(input[i]); input and output may be the same span.
   void apply(std::span<const float> input, std::span<float> output) const;
@@ -63,7 +64,8 @@ class IntensityTable {
   // More than 16 equally spaced breakpoints (equalize's bin centers): the segment and the position
   // in it are computed, without a scan.
   bool uniform_ = false;
-  double uniformScale_ = 0;
+  // The first and last breakpoint's input and 1 / spacing, as the float loop uses them.
+  float uniformFirst_ = 0, uniformLast_ = 0, uniformScale_ = 0;
   // The breakpoints' outputs as floats: a segment's two ends are adjacent, so one 8-byte load
   // (one gather lane) fetches both.
   std::vector<float> uniformOutputs_;
