@@ -120,7 +120,7 @@ void GradientMagnitude::compute(const ConstBlock& input, const Block& output) co
           // Input voxel chunk * lanes + lane is output voxel chunk * lanes + lane - xShift.
           const int64_t first = chunk * lanes - xShift;
           if (first >= 0 && first + lanes <= width) {
-            std::memcpy(target + first, &magnitude, sizeof magnitude);
+            detail::storeLanes(target + first, magnitude);
           } else {
             for (int64_t lane = 0; lane < lanes; ++lane)
               if (first + lane >= 0 && first + lane < width) target[first + lane] = magnitude[lane];

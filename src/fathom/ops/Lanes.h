@@ -17,4 +17,11 @@ inline Lanes loadLanes(const float* source) {
   return value;
 }
 
+// Through a vector type that may alias floats (memcpy would be a store to char, which may alias
+// anything, and make the compiler reload every captured variable after it).
+inline void storeLanes(float* target, Lanes value) {
+  using Unaligned = float __attribute__((vector_size(lanes * sizeof(float)), aligned(alignof(float))));
+  *reinterpret_cast<Unaligned*>(target) = value;
+}
+
 }  // namespace fathom::detail
