@@ -68,7 +68,7 @@ void threadCounts(benchmark::internal::Benchmark* bench) {
 
 void threadArgs(benchmark::internal::Benchmark* bench) {
   threadCounts(bench);
-  bench->UseRealTime()->MinTime(0.5);
+  bench->UseRealTime()->MinTime(0.25);
 }
 
 // One parallel read+write pass over the volume: the floor for memory-bound operations.
@@ -117,7 +117,7 @@ BENCHMARK(memoryPassUncached)
     ->Name("runOperation/memory_pass_uncached")
     ->Apply(threadCounts)
     ->UseManualTime()
-    ->MinTime(2.0);
+    ->MinTime(1.0);
 
 #define FATHOM_BENCH_OP(label, name, ...) \
   BENCHMARK_CAPTURE(runOperation, label, name, ParamMap{__VA_ARGS__})->Apply(threadArgs)

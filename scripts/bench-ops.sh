@@ -3,11 +3,15 @@
 # Installs the peers' packages (python3-scipy, libinsighttoolkit5-dev: large, needed only here),
 # builds bench_ops and the ITK peer (bench/peers/itk_ops.cpp), runs all three on a 256³ float32
 # volume. Usage: scripts/bench-ops.sh [--slow]   (--slow adds ITK median radius 2 and scipy's
-# median, which take tens of seconds). Environment: BUILD_DIR (default build-bench), EDGE (256).
+# median, which take tens of seconds). Environment: BUILD_DIR (default build-bench), EDGE (256),
+# REPETITIONS (5): fathom's benchmarks, the memory passes among them, run that many times in a
+# random interleaving and each reports its median, so that a busy minute on a shared machine
+# slows an operation and the pass it is compared with alike instead of one of them.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 build="${BUILD_DIR:-$root/build-bench}"
 edge="${EDGE:-256}"
+repetitions="${REPETITIONS:-5}"
 slow="${1:-}"
 threads="$(nproc)"
 
@@ -29,20 +33,32 @@ out="$build/bench-results"
 mkdir -p "$out"
 echo "fathom (1 and $threads threads)..." >&2
 FATHOM_BENCH_EDGE="$edge" "$build/bench/bench_ops" --benchmark_format=json --benchmark_out="$out/fathom.json" \
-  --benchmark_out_format=json >/dev/null
+  --benchmark_out_format=json --benchmark_repetitions="$repetitions" --benchmark_enable_random_interleaving=true \
+  >/dev/null
 echo "ITK ($threads threads)..." >&2
 "$build/peers/itk_ops" "$threads" "$edge" $slow >"$out/itk.json"
 echo "scipy (1 thread)..." >&2
 /usr/bin/python3 "$root/bench/peers/scipy_ops.py" "$edge" $slow >"$out/scipy.json"
 
+"$build/bench/bench_ops" --benchmark_list_tests >"$out/order.txt"
+
 /usr/bin/python3 - "$out" "$threads" <<'PY'
-import json, sys, re
+import json, sys, re, statistics
 out, threads = sys.argv[1], int(sys.argv[2])
-fathom = {}
+# Rows in the benchmark's own order (the interleaved runs come back shuffled).
+order = []
+for line in open(f"{out}/order.txt"):
+    m = re.match(r"runOperation/([^/]+)/", line)
+    if m and m.group(1) not in order:
+        order.append(m.group(1))
+runs = {}
 for b in json.load(open(f"{out}/fathom.json"))["benchmarks"]:
     m = re.match(r"runOperation/([^/]+)/threads:(\d+)", b["name"])
-    if m:
-        fathom.setdefault(m.group(1), {})[int(m.group(2))] = b["real_time"] / 1000.0  # ms -> s
+    if m and b.get("run_type", "iteration") == "iteration":
+        runs.setdefault(m.group(1), {}).setdefault(int(m.group(2)), []).append(b["real_time"] / 1000.0)  # ms -> s
+fathom = {name: {t: statistics.median(times) for t, times in runs[name].items()}
+          for name in sorted(runs, key=lambda name: order.index(name) if name in order else len(order))}
+repeats = min(len(times) for by in runs.values() for times in by.values())
 itk = json.load(open(f"{out}/itk.json"))
 scipy = json.load(open(f"{out}/scipy.json"))
 memory = fathom.get("memory_pass", {}).get(threads)
@@ -61,7 +77,8 @@ for name, times in fathom.items():
     print(row)
 if "discrete_gaussian_sigma1.5" in itk:
     print(f"(ITK DiscreteGaussian sigma 1.5: {itk['discrete_gaussian_sigma1.5']*1e3:.0f} ms)")
-print("times in ms (m); ITK/f and scipy/f: how many times faster fathom is at all threads;")
+print(f"times in ms (m), fathom's each the median of {repeats} interleaved runs;")
+print("ITK/f and scipy/f: how many times faster fathom is at all threads;")
 print("x pass: fathom's time over one parallel read+write pass of the volume (memory_pass);")
 print("x unc.: over the same pass through buffers 16x larger, per 256^3 (memory_pass_uncached): where")
 print("the last-level cache holds a whole 256^3 volume, memory_pass measures that cache, this one memory")
