@@ -35,7 +35,7 @@ std::vector<float> loadReference(const std::string& name) {
   return values;
 }
 
-enum class Tolerance { Exact, FloatRounding, Convolution, Iterative };
+enum class Tolerance { Exact, Convolution, Iterative };
 
 struct ReferenceCase {
   std::string reference;
@@ -57,16 +57,13 @@ TEST_P(ReferenceAgreement, MatchesTheIndependentImplementation) {
   auto expected = loadReference(c.reference);
   SourceInfo source = sourceOf(volume);
   const double range = source.max - source.min;
-  double largest = 0;
-  for (float value : expected) largest = std::max(largest, double(std::abs(value)));
-  // Exact: selections (median, min, max). FloatRounding: the mean rounds each of its three passes
-  // to float like scipy, whose running sums differ from our direct sums only in the last bits
-  // before that rounding: a few float ulps of the largest value. Convolution: 1e-4 of the input's
-  // value range; Iterative (diffusion, equalize): 1e-3 of it.
-  double tolerance = c.tolerance == Tolerance::Exact           ? 0.0
-                     : c.tolerance == Tolerance::FloatRounding ? 4 * largest * 0x1p-24
-                     : c.tolerance == Tolerance::Convolution   ? 1e-4 * range
-                                                               : 1e-3 * range;
+  // Exact: selections (median, min, max) and the mean, whose passes sum in double and round to
+  // float as scipy's do (scipy keeps a running sum, fathom sums each window; on these crops that
+  // never changes a bit). Convolution: 1e-4 of the input's value range; Iterative (diffusion,
+  // equalize): 1e-3 of it.
+  double tolerance = c.tolerance == Tolerance::Exact         ? 0.0
+                     : c.tolerance == Tolerance::Convolution ? 1e-4 * range
+                                                             : 1e-3 * range;
   double worst = 0;
   size_t outside = 0;
   for (size_t index = 0; index < expected.size(); ++index) {
@@ -85,8 +82,8 @@ INSTANTIATE_TEST_SUITE_P(
         ReferenceCase{"median7", "median", {{"size", 7.0}}, Tolerance::Exact},
         ReferenceCase{"dilate3_f32", "dilate", {{"size", 3.0}}, Tolerance::Exact},
         ReferenceCase{"erode5", "erode", {{"size", 5.0}}, Tolerance::Exact},
-        ReferenceCase{"mean3_f32", "mean", {{"size", 3.0}}, Tolerance::FloatRounding},
-        ReferenceCase{"mean5", "mean", {{"size", 5.0}}, Tolerance::FloatRounding},
+        ReferenceCase{"mean3_f32", "mean", {{"size", 3.0}}, Tolerance::Exact},
+        ReferenceCase{"mean5", "mean", {{"size", 5.0}}, Tolerance::Exact},
         ReferenceCase{"gaussian1.5", "gaussian", {{"sigma", 1.5}}, Tolerance::Convolution},
         ReferenceCase{"gaussian_aniso_f32", "gaussian", {{"sigma_x", 0.8}, {"sigma_y", 1.2}, {"sigma_z", 2.0}},
                       Tolerance::Convolution},
