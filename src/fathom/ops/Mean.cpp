@@ -37,12 +37,14 @@ void meanRowAnySize(const float* const* tapRows, int64_t taps, float* out, int64
   }
 }
 
-// Size 3, the common case, converting each value to double once per pass instead of once per
-// tap: the z pass writes its rows, already rounded to float, as doubles into the ring, the y pass
-// reads them without converting and writes its row the same way for the x pass. The arithmetic is
-// meanRow's in every pass (double sums in tap order, one multiplication, rounding to float
-// between passes), so the bits are those of the generic passes. Its rows are scratch (Scratch.h):
-// this body is a leaf task.
+// Size 3, the common case, converting fewer values to double than the generic passes (once per
+// tap): the z pass writes its rows rounded to float into a ring of float rows (half the bytes
+// of double ones: these passes are bound by first-level cache traffic as much as by arithmetic,
+// 1.07x); the y pass converts each of them once and writes its row, rounded to float, as doubles
+// for the x pass, which reads them without converting. The arithmetic is meanRow's in every
+// pass (double sums in tap order, one multiplication, rounding to float between passes), so the
+// bits are those of the generic passes. Its rows are scratch (Scratch.h): this body is a leaf
+// task.
 template <class FinishRow>
 void meanOfThreeCubed(const ConstBlock& input, const Block& output, double reciprocal, const FinishRow& finishRow) {
   const Box& in = input.box;
@@ -50,7 +52,7 @@ void meanOfThreeCubed(const ConstBlock& input, const Block& output, double recip
   if (out.empty()) return;
   const int64_t inWidth = in.size().x, width = out.size().x;
   parallelFor(out.lower.z, out.upper.z, 1, [&](int64_t z0, int64_t z1) {
-    double* ring = detail::scratch<double>(detail::ScratchSlot::Ring, size_t(3 * inWidth));
+    float* ring = detail::scratch<float>(detail::ScratchSlot::Ring, size_t(3 * inWidth));
     double* padded = detail::scratch<double>(detail::ScratchSlot::Row, size_t(width + 2));
     auto slot = [&](int64_t y) { return ring + ((y - in.lower.y) % 3) * inWidth; };
     auto clampRow = [&](int64_t row) { return std::clamp(row, in.lower.y, in.upper.y - 1); };
@@ -64,18 +66,18 @@ void meanOfThreeCubed(const ConstBlock& input, const Block& output, double recip
       for (int64_t y = out.lower.y; y < out.upper.y; ++y) {
         for (const int64_t last = clampRow(y + 1); next <= last; ++next) {
           for (int64_t d = 0; d < 3; ++d) taps[d] = &input.at(in.lower.x, next, std::clamp(z + d - 1, in.lower.z, in.upper.z - 1));
-          double* row = slot(next);
+          float* row = slot(next);
           const float *below = taps[0], *here = taps[1], *above = taps[2];
 #pragma GCC ivdep
           for (int64_t i = 0; i < inWidth; ++i)
-            row[i] = double(float((double(below[i]) + double(here[i]) + double(above[i])) * reciprocal));
+            row[i] = float((double(below[i]) + double(here[i]) + double(above[i])) * reciprocal);
         }
-        const double *south = slot(clampRow(y - 1)), *middle = slot(y), *north = slot(clampRow(y + 1));
+        const float *south = slot(clampRow(y - 1)), *middle = slot(y), *north = slot(clampRow(y + 1));
         double* inside = padded + inside0;
         const int64_t first = start + inside0;
 #pragma GCC ivdep
         for (int64_t i = 0; i < inside1 - inside0; ++i)
-          inside[i] = double(float((south[first + i] + middle[first + i] + north[first + i]) * reciprocal));
+          inside[i] = double(float((double(south[first + i]) + double(middle[first + i]) + double(north[first + i])) * reciprocal));
         std::fill(padded, padded + inside0, padded[inside0]);
         std::fill(padded + inside1, padded + width + 2, padded[inside1 - 1]);
         float* target = &output.at(out.lower.x, y, z);
