@@ -128,6 +128,14 @@ TEST(IntensityTable, UniformTableRowsMatchTheFloatApplyAndStayNearTheDoubleOne) 
   }
   EXPECT_EQ(differentBits, 0);
   EXPECT_EQ(far, 0) << "worst excess over the input's reach " << worst;
+  // Interpolation never leaves the range of the breakpoints' levels, but for the rounding of one
+  // multiply-add (no overshoot where rounding puts a position past the last breakpoint).
+  double lowest = 1e30, highest = -1e30;
+  for (const auto& point : points) lowest = std::min(lowest, double(float(point[1]))), highest = std::max(highest, double(float(point[1])));
+  int64_t outsideRange = 0;
+  for (size_t index = 0; index + 3 < input.size(); ++index)
+    outsideRange += output[index] < lowest - outputSteps || output[index] > highest + outputSteps;
+  EXPECT_EQ(outsideRange, 0);
   // In place (input and output the same span) gives the same.
   std::vector<float> inPlace = input;
   table.apply(inPlace, inPlace);

@@ -187,7 +187,7 @@ void IntensityTable::applyUniform(const float* input, float* output, int64_t cou
     const __mmask16 beyond = _mm512_cmp_ps_mask(value, lastV, _CMP_GE_OQ);
     const __m512 position = _mm512_mul_ps(_mm512_sub_ps(_mm512_min_ps(_mm512_max_ps(value, firstV), lastV), firstV), scaleV);
     const __m512i segment = _mm512_min_epi32(_mm512_cvttps_epi32(position), lastSegmentV);
-    const __m512 fraction = _mm512_sub_ps(position, _mm512_cvtepi32_ps(segment));
+    const __m512 fraction = _mm512_min_ps(_mm512_sub_ps(position, _mm512_cvtepi32_ps(segment)), _mm512_set1_ps(1.0f));
     const __m512 pairsLow = _mm512_castpd_ps(_mm512_i32gather_pd(_mm512_castsi512_si256(segment), reinterpret_cast<const double*>(outputs), 4));
     const __m512 pairsHigh = _mm512_castpd_ps(_mm512_i32gather_pd(_mm512_extracti32x8_epi32(segment, 1), reinterpret_cast<const double*>(outputs), 4));
     const __m512 start = _mm512_permutex2var_ps(pairsLow, lowLanes, pairsHigh);
@@ -212,7 +212,11 @@ float IntensityTable::uniformValue(float value) const {
   const float position = (clamped - first) * uniformScale_;
   const int32_t segment = std::min(int32_t(position), lastSegment);
   const float start = uniformOutputs_[size_t(segment)], end = uniformOutputs_[size_t(segment) + 1];
-  float level = std::fma(position - float(segment), end - start, start);
+  // Where rounding puts the position a hair across a breakpoint, the neighboring segment's line
+  // continues to it: the function is continuous there, so the level is still right. Past the last
+  // breakpoint's position (rounding again) the fraction stops at 1, so no level leaves the table's
+  // range.
+  float level = std::fma(std::min(position - float(segment), 1.0f), end - start, start);
   level = value < first ? float(points_.front()[1]) : level;
   level = value >= last ? float(points_.back()[1]) : level;
   return value != value ? value : level;
