@@ -1,7 +1,6 @@
 #include "fathom/ops/Diffusion.h"
 
 #include <algorithm>
-#include <cstring>
 #include <cstdint>
 #include <cmath>
 #include <vector>
@@ -111,10 +110,10 @@ void diffuseSlice(const float* below, const float* here, const float* above, con
       for (int k = 0; k < 4; ++k) sum += flux<Exponential>(detail::loadLanes(sources[k]) - value, inverseKSquared);
       const Lanes next = value + dt * sum;
       if (valid == lanes) {
-        std::memcpy(result + x0, &next, sizeof next);
+        detail::storeLanes(result + x0, next);
       } else {
         alignas(64) float values[lanes];
-        std::memcpy(values, &next, sizeof next);
+        detail::storeLanes(values, next);
         std::copy(values, values + valid, result + x0);
       }
     }

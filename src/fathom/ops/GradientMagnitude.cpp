@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 
 #ifdef __AVX512F__
 #include <immintrin.h>

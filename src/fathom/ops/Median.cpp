@@ -4,7 +4,6 @@
 #ifdef __AVX512F__
 #include <immintrin.h>
 #endif
-#include <cstring>
 #include <set>
 #include <vector>
 
@@ -155,11 +154,11 @@ void Median::computeGroups(const ConstBlock& input, const Block& output) const {
             for (int64_t row = 0; row < size * size; ++row)
               for (int64_t dx = 0; dx < size; ++dx, ++element)
                 for (int group = 0; group < Groups; ++group)
-                  std::memcpy(&values[element][group], rows[size_t(row)] + x0 + dx + group * lanes, sizeof(Lanes));
+                  values[element][group] = detail::loadLanes(rows[size_t(row)] + x0 + dx + group * lanes);
             runNetwork<Groups>(pairs_, values);
             alignas(64) float median[step];
             for (int group = 0; group < Groups; ++group)
-              std::memcpy(median + group * lanes, &values[medianSlot_][group], sizeof(Lanes));
+              detail::storeLanes(median + group * lanes, values[medianSlot_][group]);
             const int64_t valid = std::min<int64_t>(step, width - x0);
             std::copy(median, median + valid, result + x0);
           }
