@@ -115,7 +115,14 @@ TEST(IntensityTable, UniformTableRowsMatchTheFloatApplyAndStayNearTheDoubleOne) 
   // (|in| up to 1503: steps of 2^-13): the level may be that of an input 3 such steps away, plus
   // 4 float steps of the output (levels in [-3, 7]: 4 * 2^-21).
   const double inputSteps = 3 * std::ldexp(1.0, -13), outputSteps = 4 * std::ldexp(1.0, -21);
-  int64_t differentBits = 0, far = 0;
+  // Interpolation never leaves the range of the breakpoints' levels, but for the rounding of
+  // one multiply-add (no overshoot where rounding puts a position past the last breakpoint).
+  double lowest = 1e30, highest = -1e30;
+  for (const auto& point : points) {
+    lowest = std::min(lowest, double(float(point[1])));
+    highest = std::max(highest, double(float(point[1])));
+  }
+  int64_t differentBits = 0, far = 0, outsideRange = 0;
   double worst = 0;
   for (size_t index = 0; index + 3 < input.size(); ++index) {
     differentBits += output[index] != table.apply(input[index]);
@@ -125,16 +132,10 @@ TEST(IntensityTable, UniformTableRowsMatchTheFloatApplyAndStayNearTheDoubleOne) 
     const double error = std::fabs(double(output[index]) - exact);
     worst = std::max(worst, error - reach);
     far += error > reach + outputSteps;
+    outsideRange += output[index] < lowest - outputSteps || output[index] > highest + outputSteps;
   }
   EXPECT_EQ(differentBits, 0);
   EXPECT_EQ(far, 0) << "worst excess over the input's reach " << worst;
-  // Interpolation never leaves the range of the breakpoints' levels, but for the rounding of one
-  // multiply-add (no overshoot where rounding puts a position past the last breakpoint).
-  double lowest = 1e30, highest = -1e30;
-  for (const auto& point : points) lowest = std::min(lowest, double(float(point[1]))), highest = std::max(highest, double(float(point[1])));
-  int64_t outsideRange = 0;
-  for (size_t index = 0; index + 3 < input.size(); ++index)
-    outsideRange += output[index] < lowest - outputSteps || output[index] > highest + outputSteps;
   EXPECT_EQ(outsideRange, 0);
   // In place (input and output the same span) gives the same.
   std::vector<float> inPlace = input;
