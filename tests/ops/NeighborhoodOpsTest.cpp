@@ -1,6 +1,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
+#include <functional>
+#include <limits>
+#include <string>
+#include <utility>
 #include <numeric>
 
 #include "OpsTestSupport.h"
@@ -90,12 +95,10 @@ TEST(MeanOp, EqualsTheDirectAverageOnNoise) {
   });
 }
 
+namespace {
 // scipy's uniform_filter with size 3: three 1D passes z, y, x, each summing in double and
-// rounding to float32; the mean is exactly those bits (a row width that no vector length divides).
-TEST(MeanOp, SizeThreeGivesTheBitsOfThreeRoundedPasses) {
-  Volume volume = makeNoiseVolume({37, 13, 9}, 11);
-  auto op = makeOp("mean", {{"size", 3.0}}, volume);
-  auto result = computeWhole(*op, volume);
+// rounding to float32, computed here the plain way.
+std::vector<float> threeRoundedPasses(const Volume& volume) {
   const Index3 d = volume.dims();
   std::vector<float> current(volume.channel(0).begin(), volume.channel(0).end());
   for (int axis : {2, 1, 0}) {
@@ -110,9 +113,62 @@ TEST(MeanOp, SizeThreeGivesTheBitsOfThreeRoundedPasses) {
     });
     current = std::move(next);
   }
-  int64_t differentBits = 0;
-  for (size_t index = 0; index < current.size(); ++index) differentBits += result[index] != current[index];
-  EXPECT_EQ(differentBits, 0);
+  return current;
+}
+
+// Voxels whose bits differ (NaN equals NaN).
+int64_t differentBits(const std::vector<float>& result, const std::vector<float>& expected) {
+  int64_t count = 0;
+  for (size_t index = 0; index < expected.size(); ++index) {
+    const bool bothNaN = std::isnan(result[index]) && std::isnan(expected[index]);
+    count += !bothNaN && std::memcmp(&result[index], &expected[index], sizeof(float)) != 0;
+  }
+  return count;
+}
+}  // namespace
+
+// The mean is exactly those bits, for a row width that no vector length divides.
+TEST(MeanOp, SizeThreeGivesTheBitsOfThreeRoundedPasses) {
+  Volume volume = makeNoiseVolume({37, 13, 9}, 11);
+  auto op = makeOp("mean", {{"size", 3.0}}, volume);
+  EXPECT_EQ(differentBits(computeWhole(*op, volume), threeRoundedPasses(volume)), 0);
+}
+
+// Integers next to 2^24, where floats step by 2 above and by 1 below: many means fall exactly
+// halfway between two floats, and every pass must round them to even as a conversion does.
+TEST(MeanOp, SizeThreeRoundsTiesToEvenAsAConversionDoes) {
+  Volume volume = makeVolume({29, 11, 10}, [](int64_t x, int64_t y, int64_t z) {
+    const int64_t offset = (x * 5 + y * 3 + z * 7) % 11 - 7;  // -7 ... 3
+    return std::ldexp(1.0, 24) + double(offset < 0 ? offset : 2 * offset);
+  });
+  const std::vector<float> expected = threeRoundedPasses(volume);
+  auto op = makeOp("mean", {{"size", 3.0}}, volume);
+  EXPECT_EQ(differentBits(computeWhole(*op, volume), expected), 0);
+}
+
+// Mean 3 rounds inside double where that equals a conversion to float; float subnormals,
+// infinities and NaN are where it does not, and must still give the plain passes' bits. Each
+// kind fills only some slices, so that some parallel tasks meet it and others do not.
+TEST(MeanOp, SizeThreeGivesThoseBitsForSubnormalsInfinitiesAndNaN) {
+  const double subnormal = std::numeric_limits<float>::denorm_min();
+  const double smallestNormal = std::numeric_limits<float>::min();
+  const std::vector<std::pair<std::string, std::function<double(int64_t)>>> kinds{
+      {"float subnormals", [&](int64_t cell) { return cell == 0 ? 3 * subnormal : cell == 1 ? -smallestNormal : cell == 2 ? 1.5 * smallestNormal : 0.0; }},
+      {"normal floats with subnormal means",
+       [&](int64_t cell) { return cell == 0 ? smallestNormal * (1 + 0x1p-23) : cell == 1 ? -smallestNormal : 0.0; }},
+      {"infinities", [&](int64_t cell) { return cell == 0 ? INFINITY : cell == 1 ? -INFINITY : 10.0 * cell; }},
+      {"NaN and negative zero", [&](int64_t cell) { return cell == 0 ? NAN : cell == 1 ? -0.0 : 100.0 * cell; }}};
+  for (const auto& [kind, valueOf] : kinds) {
+    Volume volume = makeVolume({41, 7, 24}, [&](int64_t x, int64_t y, int64_t z) -> double {
+      const int64_t cell = (x * 7 + y * 3 + z) % 5;
+      if (z < 6 || z >= 12) return 1000.0 + cell;
+      // The infinities and NaN at a few voxels only: everywhere else the means stay finite.
+      if (kind == "infinities" || kind == "NaN and negative zero") return x % 13 == 2 ? valueOf(cell) : valueOf(4);
+      return valueOf(cell);
+    });
+    auto op = makeOp("mean", {{"size", 3.0}}, volume);
+    EXPECT_EQ(differentBits(computeWhole(*op, volume), threeRoundedPasses(volume)), 0) << kind;
+  }
 }
 
 TEST(MedianOp, RemovesAnIsolatedSpikeAndKeepsAStep) {
