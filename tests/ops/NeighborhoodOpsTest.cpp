@@ -4,9 +4,9 @@
 #include <cstring>
 #include <functional>
 #include <limits>
+#include <numeric>
 #include <string>
 #include <utility>
-#include <numeric>
 
 #include "OpsTestSupport.h"
 
@@ -147,7 +147,8 @@ TEST(MeanOp, SizeThreeRoundsTiesToEvenAsAConversionDoes) {
 }
 
 // Mean 3 rounds inside double where that equals a conversion to float; float subnormals,
-// infinities and NaN are where it does not, and must still give the plain passes' bits. Each
+// infinities and NaN are where it does not, and must still give the plain passes' bits, as must
+// zeros of either sign. Each
 // kind fills only some slices, so that some parallel tasks meet it and others do not.
 TEST(MeanOp, SizeThreeGivesThoseBitsForSubnormalsInfinitiesAndNaN) {
   const double subnormal = std::numeric_limits<float>::denorm_min();
@@ -157,13 +158,17 @@ TEST(MeanOp, SizeThreeGivesThoseBitsForSubnormalsInfinitiesAndNaN) {
       {"normal floats with subnormal means",
        [&](int64_t cell) { return cell == 0 ? smallestNormal * (1 + 0x1p-23) : cell == 1 ? -smallestNormal : 0.0; }},
       {"infinities", [&](int64_t cell) { return cell == 0 ? INFINITY : cell == 1 ? -INFINITY : 10.0 * cell; }},
-      {"NaN and negative zero", [&](int64_t cell) { return cell == 0 ? NAN : cell == 1 ? -0.0 : 100.0 * cell; }}};
+      {"NaN", [&](int64_t cell) { return cell == 0 ? NAN : 100.0 * cell; }},
+      // Zero's sign survives a mean only where all 27 voxels are -0: +0 only where cell is 0.
+      {"negative zeros", [&](int64_t cell) { return cell == 0 ? 0.0 : -0.0; }}};
   for (const auto& [kind, valueOf] : kinds) {
     Volume volume = makeVolume({41, 7, 24}, [&](int64_t x, int64_t y, int64_t z) -> double {
       const int64_t cell = (x * 7 + y * 3 + z) % 5;
       if (z < 6 || z >= 12) return 1000.0 + cell;
-      // The infinities and NaN at a few voxels only: everywhere else the means stay finite.
-      if (kind == "infinities" || kind == "NaN and negative zero") return x % 13 == 2 ? valueOf(cell) : valueOf(4);
+      // The infinities, NaN and +0 at a few voxels only: everywhere else the means stay finite,
+      // or -0.
+      if (kind == "infinities" || kind == "NaN" || kind == "negative zeros")
+        return x % 13 == 2 ? valueOf(cell) : valueOf(4);
       return valueOf(cell);
     });
     auto op = makeOp("mean", {{"size", 3.0}}, volume);

@@ -167,7 +167,9 @@ uint32_t yxPassRow(const double* south, const double* middle, const double* nort
     return Rounding::round(mean);
   };
   Doubles here = yMean(0);
-  Doubles before = Doubles{} + here[0];  // clamp to edge at the row's start: only lane 7 is read
+  // Clamp to edge at the row's start: only lane 7 is read. A shuffle, not 0 + here[0], which
+  // would turn -0 into +0.
+  Doubles before = __builtin_shufflevector(here, here, 0, 0, 0, 0, 0, 0, 0, 0);
   for (int64_t chunk = 0; chunk < chunks; ++chunk) {
     const Doubles after = yMean(chunk + 1);
     const Doubles left = __builtin_shufflevector(before, here, 7, 8, 9, 10, 11, 12, 13, 14);
