@@ -3,7 +3,8 @@
 // vector code by hand: median's sorting networks, diffusion, gradient magnitude. Every voxel of a
 // row then goes through one code path (an auto-vectorized loop's scalar remainder may contract
 // multiply-adds differently from its body, and bricks must equal the whole volume bit for bit),
-// and the compiler need not prove that slots of a plain array never alias. Internal to ops/.
+// and the compiler need not prove that slots of a plain array never alias. loadVector and
+// storeVector move any other vector type too (mean 3's 8 doubles). Internal to ops/.
 #include <cstring>
 
 namespace fathom::detail {
@@ -11,17 +12,22 @@ namespace fathom::detail {
 constexpr int lanes = 16;
 using Lanes = float __attribute__((vector_size(lanes * sizeof(float))));
 
-inline Lanes loadLanes(const float* source) {
-  Lanes value;
+// Any GCC vector type from and to memory of its element type, unaligned. The store goes through
+// a vector type that may alias its elements (memcpy would be a store to char, which may alias
+// anything, and make the compiler reload every captured variable after it).
+template <class Vector, class Element>
+inline Vector loadVector(const Element* source) {
+  Vector value;
   std::memcpy(&value, source, sizeof value);
   return value;
 }
-
-// Through a vector type that may alias floats (memcpy would be a store to char, which may alias
-// anything, and make the compiler reload every captured variable after it).
-inline void storeLanes(float* target, Lanes value) {
-  using Unaligned = float __attribute__((vector_size(lanes * sizeof(float)), aligned(alignof(float))));
+template <class Vector, class Element>
+inline void storeVector(Element* target, Vector value) {
+  typedef Vector Unaligned __attribute__((aligned(alignof(Element))));
   *reinterpret_cast<Unaligned*>(target) = value;
 }
+
+inline Lanes loadLanes(const float* source) { return loadVector<Lanes>(source); }
+inline void storeLanes(float* target, Lanes value) { storeVector(target, value); }
 
 }  // namespace fathom::detail

@@ -10,6 +10,7 @@
 #endif
 
 #include "fathom/core/Parallel.h"
+#include "fathom/ops/Lanes.h"
 #include "fathom/ops/LinePass.h"
 #include "fathom/ops/Scratch.h"
 
@@ -58,21 +59,9 @@ void meanRowAnySize(const float* const* tapRows, int64_t taps, float* out, int64
 using Doubles = double __attribute__((vector_size(8 * sizeof(double))));
 using Floats = float __attribute__((vector_size(8 * sizeof(float))));
 constexpr int64_t doubleLanes = 8;
+using detail::loadVector;
+using detail::storeVector;
 
-inline Doubles loadDoubles(const double* source) {
-  Doubles value;
-  std::memcpy(&value, source, sizeof value);
-  return value;
-}
-// Through vector types that may alias their element type (see Lanes.h's storeLanes).
-inline void storeDoubles(double* target, Doubles value) {
-  using Unaligned = double __attribute__((vector_size(sizeof(Doubles)), aligned(alignof(double))));
-  *reinterpret_cast<Unaligned*>(target) = value;
-}
-inline void storeFloats(float* target, Floats value) {
-  using Unaligned = float __attribute__((vector_size(sizeof(Floats)), aligned(alignof(float))));
-  *reinterpret_cast<Unaligned*>(target) = value;
-}
 // GCC 12 turns __builtin_convertvector of 8 values into two half-width conversions and a
 // shuffle; the intrinsics are one instruction each (the zero-masked narrowing because GCC 12's
 // unmasked one warns about its own uninitialized variable).
@@ -93,10 +82,10 @@ inline Floats narrowed(Doubles value) {
 #endif
 }
 
-// Rounding to float by conversions: float and back. Exact for every value; the factors are the
-// reciprocal in every pass.
+// Rounding to float by conversions: float and back. Exact for every value, so nothing is unsafe,
+// and unscaled: the factors are the reciprocal in every pass.
 struct ConversionRounding {
-  static constexpr bool checks = false;
+  static constexpr double scale = 1;
   static Doubles round(Doubles x) { return __builtin_convertvector(narrowed(x), Doubles); }
   static double round(double x) { return double(float(x)); }
   static uint32_t unsafe(Doubles) { return 0; }
@@ -115,7 +104,6 @@ struct ConversionRounding {
 // factor, and the product is written x * 2^29 + x (the first term exact) so that contracting it
 // into a fused multiply-add changes nothing.
 struct SplitRounding {
-  static constexpr bool checks = true;
   static constexpr double scale = 0x1p-896;
   static Doubles round(Doubles x) {
     const Doubles split = x * 0x1p29 + x;
@@ -142,12 +130,12 @@ uint32_t zPassRow(const float* below, const float* here, const float* above, dou
   int64_t i = 0;
   for (; i + doubleLanes <= width; i += doubleLanes) {
     const Doubles mean = (widened(below + i) + widened(here + i) + widened(above + i)) * factor;
-    if constexpr (Rounding::checks) unsafe |= Rounding::unsafe(mean);
-    storeDoubles(ringRow + i, Rounding::round(mean));
+    unsafe |= Rounding::unsafe(mean);
+    storeVector(ringRow + i, Rounding::round(mean));
   }
   for (; i < width; ++i) {
     const double mean = (double(below[i]) + double(here[i]) + double(above[i])) * factor;
-    if constexpr (Rounding::checks) unsafe |= Rounding::unsafe(mean);
+    unsafe |= Rounding::unsafe(mean);
     ringRow[i] = Rounding::round(mean);
   }
   std::fill(ringRow + width, ringRow + ringWidth, ringRow[width - 1]);
@@ -162,8 +150,9 @@ uint32_t yxPassRow(const double* south, const double* middle, const double* nort
   uint32_t unsafe = 0;
   auto yMean = [&](int64_t chunk) {
     const int64_t i = chunk * doubleLanes;
-    const Doubles mean = (loadDoubles(south + i) + loadDoubles(middle + i) + loadDoubles(north + i)) * yFactor;
-    if constexpr (Rounding::checks) unsafe |= Rounding::unsafe(mean);
+    const Doubles mean =
+        (loadVector<Doubles>(south + i) + loadVector<Doubles>(middle + i) + loadVector<Doubles>(north + i)) * yFactor;
+    unsafe |= Rounding::unsafe(mean);
     return Rounding::round(mean);
   };
   Doubles here = yMean(0);
@@ -177,7 +166,7 @@ uint32_t yxPassRow(const double* south, const double* middle, const double* nort
     const Floats mean = narrowed((left + here + right) * xFactor);
     const int64_t first = chunk * doubleLanes - xShift;
     if (first >= 0 && first + doubleLanes <= width) {
-      storeFloats(target + first, mean);
+      storeVector(target + first, mean);
     } else {
       for (int64_t lane = 0; lane < doubleLanes; ++lane)
         if (first + lane >= 0 && first + lane < width) target[first + lane] = mean[lane];
@@ -201,9 +190,7 @@ bool meanOfThreeSlices(const ConstBlock& input, const Block& output, int64_t z0,
   double* ring = detail::scratch<double>(detail::ScratchSlot::Ring, size_t(3 * ringWidth));
   auto slot = [&](int64_t y) { return ring + ((y - in.lower.y) % 3) * ringWidth; };
   auto clampRow = [&](int64_t row) { return std::clamp(row, in.lower.y, in.upper.y - 1); };
-  double scale = 1;
-  if constexpr (Rounding::checks) scale = Rounding::scale;
-  const double zFactor = reciprocal * scale, yFactor = reciprocal, xFactor = reciprocal / scale;
+  const double zFactor = reciprocal * Rounding::scale, yFactor = reciprocal, xFactor = reciprocal / Rounding::scale;
   uint32_t unsafe = 0;
   for (int64_t z = z0; z < z1; ++z) {
     const int64_t zBelow = std::max(z - 1, in.lower.z), zAbove = std::min(z + 1, in.upper.z - 1);
@@ -220,9 +207,7 @@ bool meanOfThreeSlices(const ConstBlock& input, const Block& output, int64_t z0,
       float* target = &output.at(out.lower.x, y, z);
       unsafe |= yxPassRow<Rounding>(slot(clampRow(y - 1)), slot(y), slot(clampRow(y + 1)), chunks, xShift, target,
                                     width, yFactor, xFactor);
-      if constexpr (Rounding::checks) {
-        if (unsafe) return false;  // before finishRow sees a row that may be wrong
-      }
+      if (unsafe) return false;  // before finishRow sees a row that may be wrong
       finishRow(y, z, target, width);
     }
   }
