@@ -267,6 +267,41 @@ TEST(GradientMagnitudeOp, SobelOfARampIsItsSlope) {
   EXPECT_NEAR(valueAt(result, volume, 0, 5, 5), std::sqrt(1.5 * 1.5 + 16 + 144), 1e-4);
 }
 
+// The 27-point Sobel sums written out directly, in double, with clamp to edge: an independent
+// reference for the separable passes, on shapes that end rows mid-chunk, have one row or one
+// slice, or are a single voxel.
+TEST(GradientMagnitudeOp, MatchesTheDirectSobelSumOnEveryShape) {
+  for (Index3 dims : {Index3{1, 1, 1}, Index3{17, 1, 1}, Index3{1, 9, 1}, Index3{33, 2, 1}, Index3{16, 3, 2},
+                      Index3{31, 7, 5}, Index3{48, 1, 4}, Index3{5, 6, 7}}) {
+    Volume volume = makeNoiseVolume(dims, 77);
+    auto op = makeOp("gradient_magnitude", {}, volume);
+    const std::vector<float> result = computeWhole(*op, volume);
+    const auto values = volume.channel(0);
+    int64_t mismatches = 0;
+    forEachVoxel(volume, [&](int64_t x, int64_t y, int64_t z) {
+      double g[3] = {0, 0, 0};
+      for (int64_t dz = -1; dz <= 1; ++dz)
+        for (int64_t dy = -1; dy <= 1; ++dy)
+          for (int64_t dx = -1; dx <= 1; ++dx) {
+            const int64_t px = std::clamp<int64_t>(x + dx, 0, dims.x - 1),
+                          py = std::clamp<int64_t>(y + dy, 0, dims.y - 1),
+                          pz = std::clamp<int64_t>(z + dz, 0, dims.z - 1);
+            const double v = values[size_t(volume.grid().index(px, py, pz))];
+            const int64_t d[3] = {dx, dy, dz};
+            for (int axis = 0; axis < 3; ++axis) {
+              double weight = double(d[axis]);  // [-1, 0, 1] along the axis
+              for (int other = 0; other < 3; ++other)
+                if (other != axis) weight *= 2 - std::abs(d[other]);  // [1, 2, 1] along the others
+              g[axis] += weight * v;
+            }
+          }
+      const double expected = std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]) / 32;
+      mismatches += std::abs(valueAt(result, volume, x, y, z) - expected) > 1e-5 * (1 + expected);
+    });
+    EXPECT_EQ(mismatches, 0) << dims.x << "x" << dims.y << "x" << dims.z;
+  }
+}
+
 TEST(DiffusionOp, LeavesAConstantFieldAlone) {
   Volume volume = makeVolume({10, 9, 8}, [](int64_t, int64_t, int64_t) { return 42.5; });
   auto op = makeOp("diffusion", {{"iterations", 4.0}, {"conductance", 3.0}}, volume);

@@ -2,8 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
-#ifdef __AVX512F__
+#if defined(__AVX512F__) || defined(__FMA__)
 #include <immintrin.h>
 #endif
 
@@ -14,7 +15,8 @@
 namespace fathom {
 
 const OperationInfo& GradientMagnitude::describe() {
-  static const OperationInfo info{"gradient_magnitude", OperationKind::Neighborhood,
+  static const OperationInfo info{"gradient_magnitude",
+                                  OperationKind::Neighborhood,
                                   "Sobel gradient magnitude, scaled so that a ramp of slope s gives s",
                                   {}};
   return info;
@@ -47,11 +49,151 @@ inline Lanes squareRoot(Lanes value) {
 #endif
 }
 
+// x² + y² + z², rounded the same way everywhere. Left to contract `x * x + y * y + z * z` into
+// multiply-adds itself, GCC chose differently at different call sites of the same loop, and a
+// brick's voxels then differed from the whole volume's in the last bit.
+inline Lanes sumOfSquares(Lanes x, Lanes y, Lanes z) {
+#if defined(__AVX512F__)
+  return _mm512_fmadd_ps(z, z, _mm512_fmadd_ps(y, y, _mm512_mul_ps(x, x)));
+#elif defined(__FMA__)
+  using Half = float __attribute__((vector_size(lanes * sizeof(float) / 2)));
+  auto halves = [](Lanes value) {
+    return std::pair<Half, Half>{__builtin_shufflevector(value, value, 0, 1, 2, 3, 4, 5, 6, 7),
+                                 __builtin_shufflevector(value, value, 8, 9, 10, 11, 12, 13, 14, 15)};
+  };
+  auto half = [](Half x, Half y, Half z) -> Half {
+    return _mm256_fmadd_ps(z, z, _mm256_fmadd_ps(y, y, _mm256_mul_ps(x, x)));
+  };
+  const auto [xLow, xHigh] = halves(x);
+  const auto [yLow, yHigh] = halves(y);
+  const auto [zLow, zHigh] = halves(z);
+  const Half low = half(xLow, yLow, zLow), high = half(xHigh, yHigh, zHigh);
+  return __builtin_shufflevector(low, high, 0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+#else
+  return x * x + y * y + z * z;  // no multiply-add instruction to contract into
+#endif
+}
+
+// Every lane `value`, -0 included (`Lanes{} + value` would make it +0).
+inline Lanes broadcast(float value) {
+  Lanes result;
+  for (int64_t lane = 0; lane < lanes; ++lane) result[lane] = value;
+  return result;
+}
+
+// One chunk of an input row's z kernels: [1,2,1] and [-1,0,1] along z.
+struct ZFiltered {
+  Lanes smooth, derive;
+};
+
+// A ring slot holds one input row's z kernels chunk by chunk, each chunk's [1,2,1] followed by its
+// [-1,0,1], so that one pointer reaches both: with them in separate rows the y/x loop needed more
+// pointers than there are registers, and GCC spilled them. After the row's chunks comes one
+// more, every lane the row's last voxel: reading past the row's end then gives clamp to edge
+// along x with no special case.
+inline ZFiltered loadFiltered(const float* slot, int64_t chunk) {
+  return {loadLanes(slot + 2 * chunk * lanes), loadLanes(slot + (2 * chunk + 1) * lanes)};
+}
+inline void storeFiltered(float* slot, int64_t chunk, ZFiltered filtered) {
+  detail::storeLanes(slot + 2 * chunk * lanes, filtered.smooth);
+  detail::storeLanes(slot + (2 * chunk + 1) * lanes, filtered.derive);
+}
+
+// The z kernels of one input row into its ring slot, chunk by chunk.
+struct ZPass {
+  const float *below, *here, *above;
+  float* slot;
+  int64_t width, chunks;
+
+  static ZFiltered filter(Lanes lower, Lanes middle, Lanes upper) {
+    return {lower + 2 * middle + upper, upper - lower};
+  }
+  // A chunk before the row's last one.
+  ZFiltered interior(int64_t chunk) const {
+    const int64_t i = chunk * lanes;
+    const ZFiltered result = filter(loadLanes(below + i), loadLanes(here + i), loadLanes(above + i));
+    storeFiltered(slot, chunk, result);
+    return result;
+  }
+  // The row's last chunk, which may end past the row (those lanes take its last voxel), and the
+  // padding chunk after it.
+  ZFiltered last() const {
+    const int64_t i = (chunks - 1) * lanes;
+    ZFiltered result;
+    if (i + lanes <= width) {
+      result = filter(loadLanes(below + i), loadLanes(here + i), loadLanes(above + i));
+    } else {
+      float lower[lanes], middle[lanes], upper[lanes];
+      for (int64_t lane = 0; lane < lanes; ++lane) {
+        const int64_t x = std::min(i + lane, width - 1);
+        lower[lane] = below[x], middle[lane] = here[x], upper[lane] = above[x];
+      }
+      result = filter(loadLanes(lower), loadLanes(middle), loadLanes(upper));
+    }
+    storeFiltered(slot, chunks - 1, result);
+    const int64_t lastLane = width - 1 - i;
+    storeFiltered(slot, chunks, {broadcast(result.smooth[lastLane]), broadcast(result.derive[lastLane])});
+    return result;
+  }
+  void whole() const {
+    for (int64_t chunk = 0; chunk + 1 < chunks; ++chunk) interior(chunk);
+    last();
+  }
+};
+
 // The y kernels of one chunk: [1,2,1] of the z-smoothed rows, [-1,0,1] of them, [1,2,1] of the
 // z derivatives.
 struct YFiltered {
   Lanes smoothSmooth, deriveSmooth, smoothDerive;
 };
+
+// One output row from the ring slots of its south, here and north input rows. With `fresh` the
+// north row's z pass runs here, chunk by chunk, rather than in a loop of its own before: its
+// loads then wait on memory while the y and x kernels compute, where the two loops one after
+// the other took the sum of their times. Not inlined: inside compute's loops GCC ran short of
+// registers for its pointers and spilled them, 1.3 times slower.
+template <bool fresh>
+__attribute__((noinline)) void filterRow(const float* south, const float* here, const ZPass north, float* target,
+                                         int64_t width, int64_t xShift) {
+  const int64_t chunks = north.chunks;
+  auto northChunk = [&](int64_t chunk, bool isLast) {
+    if constexpr (fresh) return isLast ? north.last() : north.interior(chunk);
+    return loadFiltered(north.slot, chunk);
+  };
+  // The north chunk is computed before south and here are loaded: where the input has one row,
+  // all three are that row's slot.
+  auto yFilter = [&](int64_t chunk, ZFiltered n) {
+    const ZFiltered s = loadFiltered(south, chunk), h = loadFiltered(here, chunk);
+    return YFiltered{s.smooth + 2 * h.smooth + n.smooth, n.smooth - s.smooth, s.derive + 2 * h.derive + n.derive};
+  };
+  YFiltered centre = yFilter(0, northChunk(0, chunks == 1));
+  // Clamp to edge at the row's start: only lane 15 of "before" is read, as voxel -1.
+  YFiltered before{broadcast(centre.smoothSmooth[0]), broadcast(centre.deriveSmooth[0]),
+                   broadcast(centre.smoothDerive[0])};
+  for (int64_t chunk = 0; chunk < chunks; ++chunk) {
+    // One loop body for the interior, the last and the padding chunk: with a body for each, GCC
+    // kept the loop's state on the stack.
+    const int64_t nextChunk = chunk + 1;
+    const YFiltered after = yFilter(nextChunk, nextChunk < chunks ? northChunk(nextChunk, nextChunk + 1 == chunks)
+                                                                  : loadFiltered(north.slot, nextChunk));
+    const Lanes gx = rightNeighbors(centre.smoothSmooth, after.smoothSmooth) -
+                     leftNeighbors(before.smoothSmooth, centre.smoothSmooth);
+    const Lanes gy = leftNeighbors(before.deriveSmooth, centre.deriveSmooth) + 2 * centre.deriveSmooth +
+                     rightNeighbors(centre.deriveSmooth, after.deriveSmooth);
+    const Lanes gz = leftNeighbors(before.smoothDerive, centre.smoothDerive) + 2 * centre.smoothDerive +
+                     rightNeighbors(centre.smoothDerive, after.smoothDerive);
+    const Lanes magnitude = squareRoot(sumOfSquares(gx, gy, gz)) * (1.0f / 32.0f);
+    // Input voxel chunk * lanes + lane is output voxel chunk * lanes + lane - xShift.
+    const int64_t first = chunk * lanes - xShift;
+    if (first >= 0 && first + lanes <= width) {
+      detail::storeLanes(target + first, magnitude);
+    } else {
+      for (int64_t lane = 0; lane < lanes; ++lane)
+        if (first + lane >= 0 && first + lane < width) target[first + lane] = magnitude[lane];
+    }
+    before = centre, centre = after;
+  }
+}
 }  // namespace
 
 void GradientMagnitude::compute(const ConstBlock& input, const Block& output) const {
@@ -61,70 +203,34 @@ void GradientMagnitude::compute(const ConstBlock& input, const Block& output) co
   const int64_t width = out.size().x;
   const int64_t xShift = out.lower.x - in.lower.x;  // 0 or 1
   const int64_t chunks = (inWidth + lanes - 1) / lanes;
-  // Ring rows hold every chunk plus one more, padded with the row's last voxel: reading past the
-  // row's end then gives clamp to edge along x with no special case, and the last chunk's "after"
-  // neighbor is in bounds.
-  const int64_t ringWidth = (chunks + 1) * lanes;
+  const int64_t slotSize = 2 * (chunks + 1) * lanes;
   parallelFor(out.lower.z, out.upper.z, 1, [&](int64_t z0, int64_t z1) {
-    // Per input row: a = [1,2,1] and b = [-1,0,1] along z, kept for three rows in a ring (so
-    // everything a row needs stays in the first-level cache).
-    float* ring = detail::scratch(detail::ScratchSlot::Ring, size_t(6 * ringWidth));
+    // The z kernels of three input rows, the south, here and north neighbors of an output row,
+    // stay in a ring in the first-level cache.
+    float* ring = detail::scratch(detail::ScratchSlot::Ring, size_t(3 * slotSize));
     for (int64_t z = z0; z < z1; ++z) {
       const int64_t zBelow = std::max(z - 1, in.lower.z), zAbove = std::min(z + 1, in.upper.z - 1);
-      // Ring slot of input row y: a at ring + slot * ringWidth, b three slots further.
-      auto slotOf = [&](int64_t y) { return (y - in.lower.y) % 3; };
-      auto zPass = [&](int64_t y) {
-        const float* below = &input.at(in.lower.x, y, zBelow);
-        const float* here = &input.at(in.lower.x, y, z);
-        const float* above = &input.at(in.lower.x, y, zAbove);
-        float* a = ring + slotOf(y) * ringWidth;
-        float* b = ring + (3 + slotOf(y)) * ringWidth;
-#pragma GCC ivdep  // the ring never overlaps the input
-        for (int64_t i = 0; i < inWidth; ++i) {
-          a[i] = below[i] + 2 * here[i] + above[i];
-          b[i] = above[i] - below[i];
-        }
-        std::fill(a + inWidth, a + ringWidth, a[inWidth - 1]);
-        std::fill(b + inWidth, b + ringWidth, b[inWidth - 1]);
+      auto slotOf = [&](int64_t y) { return ring + (y - in.lower.y) % 3 * slotSize; };
+      auto zPassOf = [&](int64_t y) {
+        return ZPass{&input.at(in.lower.x, y, zBelow),
+                     &input.at(in.lower.x, y, z),
+                     &input.at(in.lower.x, y, zAbove),
+                     slotOf(y),
+                     inWidth,
+                     chunks};
       };
       auto clampRow = [&](int64_t row) { return std::clamp(row, in.lower.y, in.upper.y - 1); };
       int64_t next = clampRow(out.lower.y - 1);  // the next input row the z pass has not done yet
       for (int64_t y = out.lower.y; y < out.upper.y; ++y) {
-        for (const int64_t last = clampRow(y + 1); next <= last; ++next) zPass(next);
-        const int64_t south = clampRow(y - 1), north = clampRow(y + 1);
-        const float *aSouth = ring + slotOf(south) * ringWidth, *aHere = ring + slotOf(y) * ringWidth,
-                    *aNorth = ring + slotOf(north) * ringWidth;
-        const float *bSouth = ring + (3 + slotOf(south)) * ringWidth, *bHere = ring + (3 + slotOf(y)) * ringWidth,
-                    *bNorth = ring + (3 + slotOf(north)) * ringWidth;
-        auto yFilter = [&](int64_t chunk) {
-          const int64_t i = chunk * lanes;
-          const Lanes south = loadLanes(aSouth + i), here = loadLanes(aHere + i), north = loadLanes(aNorth + i);
-          const Lanes bS = loadLanes(bSouth + i), bH = loadLanes(bHere + i), bN = loadLanes(bNorth + i);
-          return YFiltered{south + 2 * here + north, north - south, bS + 2 * bH + bN};
-        };
+        const int64_t northRow = clampRow(y + 1);
+        for (; next < northRow; ++next) zPassOf(next).whole();
+        const float *south = slotOf(clampRow(y - 1)), *here = slotOf(y);
         float* target = &output.at(out.lower.x, y, z);
-        YFiltered here = yFilter(0);
-        // Clamp to edge at the row's start: only lane 15 of "before" is read, as voxel -1.
-        YFiltered before{Lanes{} + here.smoothSmooth[0], Lanes{} + here.deriveSmooth[0],
-                         Lanes{} + here.smoothDerive[0]};
-        for (int64_t chunk = 0; chunk < chunks; ++chunk) {
-          const YFiltered after = yFilter(chunk + 1);
-          const Lanes gx = rightNeighbors(here.smoothSmooth, after.smoothSmooth) -
-                           leftNeighbors(before.smoothSmooth, here.smoothSmooth);
-          const Lanes gy = leftNeighbors(before.deriveSmooth, here.deriveSmooth) + 2 * here.deriveSmooth +
-                           rightNeighbors(here.deriveSmooth, after.deriveSmooth);
-          const Lanes gz = leftNeighbors(before.smoothDerive, here.smoothDerive) + 2 * here.smoothDerive +
-                           rightNeighbors(here.smoothDerive, after.smoothDerive);
-          const Lanes magnitude = squareRoot(gx * gx + gy * gy + gz * gz) * (1.0f / 32.0f);
-          // Input voxel chunk * lanes + lane is output voxel chunk * lanes + lane - xShift.
-          const int64_t first = chunk * lanes - xShift;
-          if (first >= 0 && first + lanes <= width) {
-            detail::storeLanes(target + first, magnitude);
-          } else {
-            for (int64_t lane = 0; lane < lanes; ++lane)
-              if (first + lane >= 0 && first + lane < width) target[first + lane] = magnitude[lane];
-          }
-          before = here, here = after;
+        if (next == northRow) {
+          filterRow<true>(south, here, zPassOf(northRow), target, width, xShift);
+          ++next;
+        } else {
+          filterRow<false>(south, here, zPassOf(northRow), target, width, xShift);
         }
       }
     }
