@@ -56,8 +56,9 @@ for b in json.load(open(f"{out}/fathom.json"))["benchmarks"]:
     m = re.match(r"runOperation/([^/]+)/threads:(\d+)", b["name"])
     if m and b.get("run_type", "iteration") == "iteration":
         runs.setdefault(m.group(1), {}).setdefault(int(m.group(2)), []).append(b["real_time"] / 1000.0)  # ms -> s
-fathom = {name: {t: statistics.median(times) for t, times in runs[name].items()}
-          for name in sorted(runs, key=lambda name: order.index(name) if name in order else len(order))}
+ordered = sorted(runs, key=lambda name: order.index(name) if name in order else len(order))
+fathom = {name: {t: statistics.median(times) for t, times in runs[name].items()} for name in ordered}
+best = {name: {t: min(times) for t, times in runs[name].items()} for name in ordered}
 repeats = min(len(times) for by in runs.values() for times in by.values())
 itk = json.load(open(f"{out}/itk.json"))
 scipy = json.load(open(f"{out}/scipy.json"))
@@ -75,6 +76,19 @@ for name, times in fathom.items():
     row += f"{itk[peer]*1e3:>8.0f}m{itk[peer]/all_:>7.1f}x" if peer in itk else f"{'':>17}"
     row += f"{scipy[peer]*1e3:>8.0f}m{scipy[peer]/all_:>7.1f}x" if peer in scipy else ""
     print(row)
+# The fastest of the runs as well: on a shared machine a neighbor's work only ever adds time, and
+# a run on all threads is exposed to more of it than a run on one (any busy core slows it), so
+# the medians understate the scaling the code has whenever the machine is busy.
+best_uncached = best.get("memory_pass_uncached", {}).get(threads)
+print()
+print(f"fastest of the {repeats} runs:")
+print(f"{'operation':<22}{'1 thread':>10}{str(threads)+' threads':>11}{'scaling':>9}{'x unc.':>8}")
+for name, times in best.items():
+    one, all_ = times.get(1), times.get(threads, times.get(1))
+    row = f"{name:<22}{one*1e3:>9.1f}m{all_*1e3:>10.1f}m{one/all_:>8.2f}x"
+    row += f"{all_/best_uncached:>7.1f}x" if best_uncached and name not in passes else ""
+    print(row)
+print()
 if "discrete_gaussian_sigma1.5" in itk:
     print(f"(ITK DiscreteGaussian sigma 1.5: {itk['discrete_gaussian_sigma1.5']*1e3:.0f} ms)")
 print(f"times in ms (m), fathom's each the median of {repeats} interleaved runs;")
