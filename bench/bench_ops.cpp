@@ -1,13 +1,17 @@
 // Times every operation on a 256³ float32 volume (uniform noise scaled to 0..1000), whole-volume
 // compute(), at 1 thread and at all threads. scripts/bench-ops.sh runs this beside the ITK and
-// scipy peers and prints the ratios. Arguments: the usual Google Benchmark flags;
+// scipy peers and prints the ratios. Arguments: the usual Google Benchmark flags, or
+// `--paired_scaling=<pairs>` alone for the scaling measured in pairs (pairedScaling below);
 // FATHOM_BENCH_EDGE=<n> changes the edge length.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <random>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -37,25 +41,39 @@ const std::vector<float>& noiseVolume() {
   return values;
 }
 
-void runOperation(benchmark::State& state, std::string name, ParamMap params) {
-  ThreadLimit limit(int(state.range(0)));
-  const Index3 dims{edge(), edge(), edge()};
-  SourceInfo source;
-  source.grid.dims = dims;
-  source.min = 0;
-  source.max = 1000;
-  auto op = createOperation(name, params, source, "bench (" + name + ")");
-  ConstBlock input{boxOf(dims), noiseVolume().data()};
-  if (op->needsWholeInput()) op->prepare(input);
-  std::vector<float> output;
-  assignLarge(output, noiseVolume().size());
-  Block target{boxOf(dims), output.data()};
-  for (auto _ : state) {
-    op->compute(input, target);
-    benchmark::DoNotOptimize(output.data());
+// One operation, ready to compute the whole noise volume into its own output again and again.
+class OperationRun {
+ public:
+  OperationRun(const std::string& name, const ParamMap& params) {
+    const Index3 dims{edge(), edge(), edge()};
+    SourceInfo source;
+    source.grid.dims = dims;
+    source.min = 0;
+    source.max = 1000;
+    op_ = createOperation(name, params, source, "bench (" + name + ")");
+    input_ = ConstBlock{boxOf(dims), noiseVolume().data()};
+    if (op_->needsWholeInput()) op_->prepare(input_);
+    assignLarge(output_, noiseVolume().size());
+    target_ = Block{boxOf(dims), output_.data()};
+  }
+  void run() {
+    op_->compute(input_, target_);
+    benchmark::DoNotOptimize(output_.data());
     benchmark::ClobberMemory();
   }
-  state.SetBytesProcessed(int64_t(state.iterations()) * dims.product() * int64_t(sizeof(float)) * 2);
+
+ private:
+  std::unique_ptr<Operation> op_;
+  ConstBlock input_;
+  std::vector<float> output_;
+  Block target_;
+};
+
+void runOperation(benchmark::State& state, const std::string& name, const ParamMap& params) {
+  ThreadLimit limit(int(state.range(0)));
+  OperationRun run(name, params);
+  for (auto _ : state) run.run();
+  state.SetBytesProcessed(int64_t(state.iterations()) * edge() * edge() * edge() * int64_t(sizeof(float)) * 2);
   state.counters["threads"] = double(threadCount());
 }
 
@@ -92,25 +110,31 @@ BENCHMARK(memoryPass)->Name("runOperation/memory_pass")->Apply(threadArgs);
 // The same pass over buffers 16 times larger, reported per 256³ worth of voxels. Where the last
 // level cache holds a whole 256³ volume (some server parts hold 96 MiB or more per core complex),
 // memory_pass above measures cache bandwidth, not memory bandwidth; this one cannot stay in cache.
-void memoryPassUncached(benchmark::State& state) {
-  ThreadLimit limit(int(state.range(0)));
-  constexpr int64_t factor = 16;
-  const int64_t chunk = edge() * edge();
-  const int64_t count = chunk * edge() * factor;
+struct UncachedPass {
+  static constexpr int64_t factor = 16;
   std::vector<float> input, output;
-  assignLarge(input, size_t(count));
-  assignLarge(output, size_t(count));
-  std::fill(input.begin(), input.end(), 1.0f);
-  for (auto _ : state) {
+  UncachedPass() {
+    assignLarge(input, size_t(edge() * edge() * edge() * factor));
+    assignLarge(output, input.size());
+    std::fill(input.begin(), input.end(), 1.0f);
+  }
+  // Seconds per 256³ worth of voxels.
+  double run() {
+    const int64_t chunk = edge() * edge();
     auto start = std::chrono::steady_clock::now();
-    parallelFor(0, count / chunk, 1, [&](int64_t c0, int64_t c1) {
+    parallelFor(0, int64_t(input.size()) / chunk, 1, [&](int64_t c0, int64_t c1) {
       std::copy(input.begin() + c0 * chunk, input.begin() + c1 * chunk, output.begin() + c0 * chunk);
     });
     benchmark::DoNotOptimize(output.data());
     benchmark::ClobberMemory();
-    std::chrono::duration<double> elapsed = std::chrono::steady_clock::now() - start;
-    state.SetIterationTime(elapsed.count() / double(factor));
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() / double(factor);
   }
+};
+
+void memoryPassUncached(benchmark::State& state) {
+  ThreadLimit limit(int(state.range(0)));
+  UncachedPass pass;
+  for (auto _ : state) state.SetIterationTime(pass.run());
   state.counters["threads"] = double(threadCount());
 }
 BENCHMARK(memoryPassUncached)
@@ -119,24 +143,108 @@ BENCHMARK(memoryPassUncached)
     ->UseManualTime()
     ->MinTime(1.0);
 
-#define FATHOM_BENCH_OP(label, name, ...) \
-  BENCHMARK_CAPTURE(runOperation, label, name, ParamMap{__VA_ARGS__})->Apply(threadArgs)
+// The operations timed, once for both modes.
+struct BenchStep {
+  std::string label, name;
+  ParamMap params;
+};
+const std::vector<BenchStep>& benchSteps() {
+  static const std::vector<BenchStep> steps = {
+      {"intensity_map", "intensity_map", {{"points", ControlPoints{{100, 0}, {400, 900}, {800, 300}}}}},
+      {"window", "window", {{"low", 200.0}, {"high", 700.0}}},
+      {"threshold", "threshold", {{"low", 200.0}, {"high", 700.0}}},
+      {"equalize_4096", "equalize", {{"bins", 4096.0}}},
+      {"gaussian_sigma1.5", "gaussian", {{"sigma", 1.5}}},
+      {"mean_3", "mean", {{"size", 3.0}}},
+      {"median_3", "median", {{"size", 3.0}}},
+      {"median_5", "median", {{"size", 5.0}}},
+      {"laplacian_sharpen", "laplacian_sharpen", {{"strength", 0.5}}},
+      {"unsharp_3", "unsharp", {{"k", 2.0}, {"size", 3.0}}},
+      {"gradient_magnitude", "gradient_magnitude", {}},
+      {"diffusion_5", "diffusion", {{"iterations", 5.0}, {"conductance", 50.0}}},
+      {"dilate_3", "dilate", {{"size", 3.0}}},
+      {"erode_3", "erode", {{"size", 3.0}}},
+  };
+  return steps;
+}
 
-FATHOM_BENCH_OP(intensity_map, "intensity_map", {"points", ControlPoints{{100, 0}, {400, 900}, {800, 300}}});
-FATHOM_BENCH_OP(window, "window", {"low", 200.0}, {"high", 700.0});
-FATHOM_BENCH_OP(threshold, "threshold", {"low", 200.0}, {"high", 700.0});
-FATHOM_BENCH_OP(equalize_4096, "equalize", {"bins", 4096.0});
-FATHOM_BENCH_OP(gaussian_sigma1.5, "gaussian", {"sigma", 1.5});
-FATHOM_BENCH_OP(mean_3, "mean", {"size", 3.0});
-FATHOM_BENCH_OP(median_3, "median", {"size", 3.0});
-FATHOM_BENCH_OP(median_5, "median", {"size", 5.0});
-FATHOM_BENCH_OP(laplacian_sharpen, "laplacian_sharpen", {"strength", 0.5});
-FATHOM_BENCH_OP(unsharp_3, "unsharp", {"k", 2.0}, {"size", 3.0});
-FATHOM_BENCH_OP(gradient_magnitude, "gradient_magnitude");
-FATHOM_BENCH_OP(diffusion_5, "diffusion", {"iterations", 5.0}, {"conductance", 50.0});
-FATHOM_BENCH_OP(dilate_3, "dilate", {"size", 3.0});
-FATHOM_BENCH_OP(erode_3, "erode", {"size", 3.0});
+// Seconds per run of `run` on `threads` threads: the mean over as many runs as fill 0.2 s (at
+// least one), after one run to warm up. A run that returns a positive time reports its own.
+template <class Run>
+double timed(int threads, Run&& run) {
+  ThreadLimit limit(threads);
+  run();
+  int64_t count = 0;
+  double wall = 0, total = 0;
+  while (count == 0 || wall < 0.2) {
+    const auto start = std::chrono::steady_clock::now();
+    const double reported = run();
+    const double measured = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    wall += measured;
+    total += reported > 0 ? reported : measured;
+    ++count;
+  }
+  return total / double(count);
+}
+
+// Scaling from 1 to all threads, measured in pairs: each pair times a step on one thread and
+// then on all threads, back to back, so that a busy spell on this shared machine slows both of
+// its runs alike; the figure is the median of the pairs' ratios. The Google Benchmark runs time
+// the two thread counts minutes apart (in a random interleaving, which protects the ratios to
+// the memory pass), and on a busy machine their scaling moved by up to 0.4 from one whole run
+// to the next. Prints one JSON object per step.
+int pairedScaling(int pairs) {
+  const int all = int(std::thread::hardware_concurrency());
+  auto measure = [&](const std::string& label, auto&& run) {
+    std::vector<double> one, many, ratios;
+    for (int pair = 0; pair < pairs; ++pair) {
+      one.push_back(timed(1, run));
+      many.push_back(timed(all, run));
+      ratios.push_back(one.back() / many.back());
+    }
+    auto quantile = [](std::vector<double> values, double q) {
+      std::sort(values.begin(), values.end());
+      return values[size_t(q * double(values.size() - 1) + 0.5)];
+    };
+    std::printf(
+        "{\"name\": \"%s\", \"threads\": %d, \"one\": %.6g, \"all\": %.6g, \"scaling\": %.4g, "
+        "\"scaling_low\": %.4g, \"scaling_high\": %.4g}\n",
+        label.c_str(), all, quantile(one, 0.5), quantile(many, 0.5), quantile(ratios, 0.5), quantile(ratios, 0.25),
+        quantile(ratios, 0.75));
+    std::fflush(stdout);
+  };
+  {
+    UncachedPass pass;
+    measure("memory_pass_uncached", [&] { return pass.run(); });
+  }
+  for (const BenchStep& step : benchSteps()) {
+    OperationRun run(step.name, step.params);
+    measure(step.label, [&] {
+      run.run();
+      return 0.0;  // timed() measures it
+    });
+  }
+  return 0;
+}
 
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  if (argc == 2 && std::strncmp(argv[1], "--paired_scaling=", 17) == 0) {
+    const int pairs = std::atoi(argv[1] + 17);
+    if (pairs < 1) {
+      std::fprintf(stderr, "bench_ops: --paired_scaling needs a number of pairs, at least 1\n");
+      return 2;
+    }
+    return pairedScaling(pairs);
+  }
+  for (const BenchStep& step : benchSteps())
+    benchmark::RegisterBenchmark(("runOperation/" + step.label).c_str(), [&step](benchmark::State& state) {
+      runOperation(state, step.name, step.params);
+    })->Apply(threadArgs);
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

@@ -7,11 +7,14 @@
 # REPETITIONS (5): fathom's benchmarks, the memory passes among them, run that many times in a
 # random interleaving and each reports its median, so that a busy minute on a shared machine
 # slows an operation and the pass it is compared with alike instead of one of them.
+# PAIRS (7): how many pairs of back-to-back runs on 1 and all threads the "paired" scaling
+# column takes the median of (bench_ops --paired_scaling).
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 build="${BUILD_DIR:-$root/build-bench}"
 edge="${EDGE:-256}"
 repetitions="${REPETITIONS:-5}"
+pairs="${PAIRS:-7}"
 slow="${1:-}"
 threads="$(nproc)"
 
@@ -35,6 +38,8 @@ echo "fathom (1 and $threads threads)..." >&2
 FATHOM_BENCH_EDGE="$edge" "$build/bench/bench_ops" --benchmark_format=json --benchmark_out="$out/fathom.json" \
   --benchmark_out_format=json --benchmark_repetitions="$repetitions" --benchmark_enable_random_interleaving=true \
   >/dev/null
+echo "fathom's scaling, in pairs of runs on 1 and $threads threads..." >&2
+FATHOM_BENCH_EDGE="$edge" "$build/bench/bench_ops" --paired_scaling="$pairs" >"$out/scaling.jsonl"
 echo "ITK ($threads threads)..." >&2
 "$build/peers/itk_ops" "$threads" "$edge" $slow >"$out/itk.json"
 echo "scipy (1 thread)..." >&2
@@ -42,9 +47,9 @@ echo "scipy (1 thread)..." >&2
 
 "$build/bench/bench_ops" --benchmark_list_tests >"$out/order.txt"
 
-/usr/bin/python3 - "$out" "$threads" <<'PY'
+/usr/bin/python3 - "$out" "$threads" "$pairs" <<'PY'
 import json, sys, re, statistics
-out, threads = sys.argv[1], int(sys.argv[2])
+out, threads, pairs = sys.argv[1], int(sys.argv[2]), int(sys.argv[3])
 # Rows in the benchmark's own order (the interleaved runs come back shuffled).
 order = []
 for line in open(f"{out}/order.txt"):
@@ -60,17 +65,22 @@ ordered = sorted(runs, key=lambda name: order.index(name) if name in order else 
 fathom = {name: {t: statistics.median(times) for t, times in runs[name].items()} for name in ordered}
 best = {name: {t: min(times) for t, times in runs[name].items()} for name in ordered}
 repeats = min(len(times) for by in runs.values() for times in by.values())
+paired = {}
+for line in open(f"{out}/scaling.jsonl"):
+    entry = json.loads(line)
+    paired[entry["name"]] = entry
 itk = json.load(open(f"{out}/itk.json"))
 scipy = json.load(open(f"{out}/scipy.json"))
 memory = fathom.get("memory_pass", {}).get(threads)
 uncached = fathom.get("memory_pass_uncached", {}).get(threads)
 passes = ("memory_pass", "memory_pass_uncached")
 peer_names = {"laplacian_sharpen": "laplacian"}
-print(f"{'operation':<22}{'1 thread':>10}{str(threads)+' threads':>11}{'scaling':>9}{'x pass':>8}{'x unc.':>8}{'ITK':>9}{'ITK/f':>8}{'scipy':>9}{'scipy/f':>8}")
+print(f"{'operation':<22}{'1 thread':>10}{str(threads)+' threads':>11}{'scaling':>9}{'paired':>8}{'x pass':>8}{'x unc.':>8}{'ITK':>9}{'ITK/f':>8}{'scipy':>9}{'scipy/f':>8}")
 for name, times in fathom.items():
     one, all_ = times.get(1), times.get(threads, times.get(1))
     peer = peer_names.get(name, name)
     row = f"{name:<22}{one*1e3:>9.1f}m{all_*1e3:>10.1f}m{one/all_:>8.2f}x"
+    row += f"{paired[name]['scaling']:>7.2f}x" if name in paired else f"{'':>8}"
     row += f"{all_/memory:>7.1f}x" if memory and name not in passes else f"{'':>8}"
     row += f"{all_/uncached:>7.1f}x" if uncached and name not in passes else f"{'':>8}"
     row += f"{itk[peer]*1e3:>8.0f}m{itk[peer]/all_:>7.1f}x" if peer in itk else f"{'':>17}"
@@ -92,6 +102,8 @@ print()
 if "discrete_gaussian_sigma1.5" in itk:
     print(f"(ITK DiscreteGaussian sigma 1.5: {itk['discrete_gaussian_sigma1.5']*1e3:.0f} ms)")
 print(f"times in ms (m), fathom's each the median of {repeats} interleaved runs;")
+print(f"paired: the median over {pairs} pairs of back-to-back runs on 1 and {threads} threads of the first's")
+print("time over the second's (a busy spell slows both runs of a pair alike);")
 print("ITK/f and scipy/f: how many times faster fathom is at all threads;")
 print("x pass: fathom's time over one parallel read+write pass of the volume (memory_pass);")
 print("x unc.: over the same pass through buffers 16x larger, per 256^3 (memory_pass_uncached): where")
