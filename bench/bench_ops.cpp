@@ -169,19 +169,17 @@ const std::vector<BenchStep>& benchSteps() {
 }
 
 // Seconds per run of `run` on `threads` threads: the mean over as many runs as fill 0.2 s (at
-// least one), after one run to warm up. A run that returns a positive time reports its own.
+// least one), after one run to warm up.
 template <class Run>
 double timed(int threads, Run&& run) {
   ThreadLimit limit(threads);
   run();
   int64_t count = 0;
-  double wall = 0, total = 0;
-  while (count == 0 || wall < 0.2) {
+  double total = 0;
+  while (count == 0 || total < 0.2) {
     const auto start = std::chrono::steady_clock::now();
-    const double reported = run();
-    const double measured = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    wall += measured;
-    total += reported > 0 ? reported : measured;
+    run();
+    total += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     ++count;
   }
   return total / double(count);
@@ -195,11 +193,13 @@ double timed(int threads, Run&& run) {
 // to the next. Prints one JSON object per step.
 int pairedScaling(int pairs) {
   const int all = int(std::thread::hardware_concurrency());
-  auto measure = [&](const std::string& label, auto&& run) {
+  // `perRun` converts a run's seconds into the seconds reported (the uncached pass's are per
+  // 256³ of voxels).
+  auto measure = [&](const std::string& label, auto&& run, double perRun) {
     std::vector<double> one, many, ratios;
     for (int pair = 0; pair < pairs; ++pair) {
-      one.push_back(timed(1, run));
-      many.push_back(timed(all, run));
+      one.push_back(timed(1, run) * perRun);
+      many.push_back(timed(all, run) * perRun);
       ratios.push_back(one.back() / many.back());
     }
     auto quantile = [](std::vector<double> values, double q) {
@@ -215,14 +215,13 @@ int pairedScaling(int pairs) {
   };
   {
     UncachedPass pass;
-    measure("memory_pass_uncached", [&] { return pass.run(); });
+    measure(
+        "memory_pass_uncached", [&] { pass.run(); }, 1.0 / UncachedPass::factor);
   }
   for (const BenchStep& step : benchSteps()) {
     OperationRun run(step.name, step.params);
-    measure(step.label, [&] {
-      run.run();
-      return 0.0;  // timed() measures it
-    });
+    measure(
+        step.label, [&] { run.run(); }, 1.0);
   }
   return 0;
 }

@@ -108,7 +108,7 @@ struct ZPass {
   static ZFiltered filter(Lanes lower, Lanes middle, Lanes upper) {
     return {lower + 2 * middle + upper, upper - lower};
   }
-  // A chunk before the row's last one.
+  // A chunk wholly inside the row.
   ZFiltered interior(int64_t chunk) const {
     const int64_t i = chunk * lanes;
     const ZFiltered result = filter(loadLanes(below + i), loadLanes(here + i), loadLanes(above + i));
@@ -121,7 +121,7 @@ struct ZPass {
     const int64_t i = (chunks - 1) * lanes;
     ZFiltered result;
     if (i + lanes <= width) {
-      result = filter(loadLanes(below + i), loadLanes(here + i), loadLanes(above + i));
+      result = interior(chunks - 1);
     } else {
       float lower[lanes], middle[lanes], upper[lanes];
       for (int64_t lane = 0; lane < lanes; ++lane) {
@@ -129,8 +129,8 @@ struct ZPass {
         lower[lane] = below[x], middle[lane] = here[x], upper[lane] = above[x];
       }
       result = filter(loadLanes(lower), loadLanes(middle), loadLanes(upper));
+      storeFiltered(slot, chunks - 1, result);
     }
-    storeFiltered(slot, chunks - 1, result);
     const int64_t lastLane = width - 1 - i;
     storeFiltered(slot, chunks, {broadcast(result.smooth[lastLane]), broadcast(result.derive[lastLane])});
     return result;
@@ -184,13 +184,7 @@ __attribute__((noinline)) void filterRow(const float* south, const float* here, 
                      rightNeighbors(centre.smoothDerive, after.smoothDerive);
     const Lanes magnitude = squareRoot(sumOfSquares(gx, gy, gz)) * (1.0f / 32.0f);
     // Input voxel chunk * lanes + lane is output voxel chunk * lanes + lane - xShift.
-    const int64_t first = chunk * lanes - xShift;
-    if (first >= 0 && first + lanes <= width) {
-      detail::storeLanes(target + first, magnitude);
-    } else {
-      for (int64_t lane = 0; lane < lanes; ++lane)
-        if (first + lane >= 0 && first + lane < width) target[first + lane] = magnitude[lane];
-    }
+    detail::storeVectorWithin(target, chunk * lanes - xShift, width, magnitude);
     before = centre, centre = after;
   }
 }

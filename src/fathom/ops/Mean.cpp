@@ -164,13 +164,7 @@ uint32_t yxPassRow(const double* south, const double* middle, const double* nort
     const Doubles left = __builtin_shufflevector(before, here, 7, 8, 9, 10, 11, 12, 13, 14);
     const Doubles right = __builtin_shufflevector(here, after, 1, 2, 3, 4, 5, 6, 7, 8);
     const Floats mean = narrowed((left + here + right) * xFactor);
-    const int64_t first = chunk * doubleLanes - xShift;
-    if (first >= 0 && first + doubleLanes <= width) {
-      storeVector(target + first, mean);
-    } else {
-      for (int64_t lane = 0; lane < doubleLanes; ++lane)
-        if (first + lane >= 0 && first + lane < width) target[first + lane] = mean[lane];
-    }
+    detail::storeVectorWithin(target, chunk * doubleLanes - xShift, width, mean);
     before = here, here = after;
   }
   return unsafe;
