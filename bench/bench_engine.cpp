@@ -90,7 +90,7 @@ ChildResult measureInChild(int64_t size, EvaluationMode mode, int threads) {
     options.expectedFraction = 1.0;
     // As `fathom apply` sizes it: three slabs per step.
     options.memoryBudget = std::max<uint64_t>(64ull << 20, 4 * 3 * uint64_t(size * size * 32 * 4));
-    Session session(volume, TransferFunction{chain()}, options);
+    Session session(volume, Chain{chain()}, options);
     auto start = Clock::now();
     fullApply(session, output);
     double seconds = secondsSince(start);
@@ -118,7 +118,7 @@ double timeRegion(Session& session, const Box& box) {
 double timeReconstruction(const std::shared_ptr<const Volume>& volume, int repeats) {
   double best = 1e30;
   for (int repeat = 0; repeat < repeats; ++repeat) {
-    Session session(volume, TransferFunction{chain()}, {.mode = EvaluationMode::Reconstruct});
+    Session session(volume, Chain{chain()}, {.mode = EvaluationMode::Reconstruct});
     auto start = Clock::now();
     session.evaluation()->evaluateVolume();
     best = std::min(best, secondsSince(start));
@@ -169,7 +169,7 @@ int main(int argc, char** argv) {
   const double regionFraction = double(region.voxelCount()) / double(volume->voxelCount());
   double cold = 1e30, edited = 1e30;
   for (int repeat = 0; repeat < 2; ++repeat) {
-    Session session(volume, TransferFunction{chain()}, {.mode = EvaluationMode::Integrated});
+    Session session(volume, Chain{chain()}, {.mode = EvaluationMode::Integrated});
     cold = std::min(cold, timeRegion(session, region));
     // 3. Edit the last step and evaluate the same region again: steps 1-2 come from the cache.
     session.setStepParameter(2, "strength", 0.8);
@@ -199,7 +199,7 @@ int main(int argc, char** argv) {
     for (int prefix = 0; prefix <= 3; ++prefix) {
       SessionOptions options;
       options.mode = prefix == 0 ? EvaluationMode::Integrated : EvaluationMode::Hybrid;
-      TransferFunction tf{chain()};
+      Chain tf{chain()};
       if (prefix > 0) {
         tf.groups.push_back({});
         for (int step = 0; step < prefix; ++step) tf.groups.back().push_back(step);

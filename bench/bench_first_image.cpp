@@ -22,6 +22,7 @@
 
 #include "BenchVolume.h"
 #include "fathom/core/Parallel.h"
+#include "fathom/pipeline/Chain.h"
 #include "fathom/pipeline/Session.h"
 #include "fathom/render/VolumeRenderer.h"
 
@@ -51,7 +52,7 @@ const std::vector<std::array<double, 2>> kOpaque{{0, 0}, {40, 0}, {120, 1}};
 
 Timings measure(const std::shared_ptr<const Volume>& volume, EvaluationMode mode,
                 const std::vector<std::array<double, 2>>& opacity) {
-  TransferFunction transferFunction;
+  Chain transferFunction;
   transferFunction.steps = {{"median", {{"size", 3.0}}}, {"gaussian", {{"sigma", 1.5}}},
                             {"laplacian_sharpen", {{"strength", 0.5}}}};
   SessionOptions options;

@@ -5,10 +5,11 @@ include(GoogleTest)
 get_filename_component(FATHOM_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data" ABSOLUTE)
 
 # One test binary per architectural area, so a broken area does not stop the others from building.
-foreach(area core io ops pipeline render analysis cli)
+foreach(area core io ops pipeline render analysis document cli)
   file(GLOB_RECURSE area_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/*.cpp)
   if(area_sources)
-    add_executable(fathom_tests_${area} ${area_sources} ${CMAKE_CURRENT_SOURCE_DIR}/support/TestData.cpp)
+    add_executable(fathom_tests_${area} ${area_sources} ${CMAKE_CURRENT_SOURCE_DIR}/support/TestData.cpp
+      ${CMAKE_CURRENT_SOURCE_DIR}/support/ImageCompare.cpp)
     target_include_directories(fathom_tests_${area} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
     target_link_libraries(fathom_tests_${area} PRIVATE fathom GTest::gtest_main nlohmann_json::nlohmann_json)
     target_compile_definitions(fathom_tests_${area} PRIVATE

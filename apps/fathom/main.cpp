@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   app::addHistogramCommand(app, action);
   app::addIsovaluesCommand(app, action);
   app::addAutotfCommand(app, action);
+  app::addSettingsCommand(app, action);
 
   try {
     app.parse(argc, argv);

@@ -8,8 +8,8 @@
 
 #include "SyntheticVolumes.h"
 #include "fathom/io/VolumeIO.h"
-#include "fathom/pipeline/TransferFunction.h"
-#include "fathom/render/Image.h"
+#include "fathom/document/TransferFunction.h"
+#include "fathom/image/Image.h"
 
 namespace fathom {
 namespace {

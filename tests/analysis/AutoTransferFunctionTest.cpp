@@ -1,4 +1,4 @@
-#include "fathom/analysis/AutoTransferFunction.h"
+#include "fathom/document/AutoTransferFunction.h"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -6,8 +6,8 @@
 #include "SyntheticVolumes.h"
 #include "fathom/core/Error.h"
 #include "fathom/ops/OperationRegistry.h"
-#include "fathom/pipeline/TransferFunction.h"
-#include "fathom/render/RenderSettingsJson.h"
+#include "fathom/document/TransferFunction.h"
+#include "fathom/render/RenderSettings.h"
 
 namespace fathom {
 namespace {
@@ -80,10 +80,10 @@ TEST(AutoTransferFunction, DocumentIsAValidTransferFunction) {
   TransferFunction parsed = parseTransferFunction(document, "autotf");
   ASSERT_EQ(parsed.steps.size(), 1u);
   EXPECT_EQ(parsed.steps[0].op, "intensity_map");
-  ColoringSettings coloring = readColoringSettings(parsed.coloring, "/coloring");
+  ColoringSettings coloring = coloringSettingsTable().read(parsed.coloring, "/coloring");
   ASSERT_EQ(coloring.layers.size(), 3u);
   EXPECT_TRUE(coloring.shading);
-  RenderSettings render = readRenderSettings(parsed.render, "/render");
+  RenderSettings render = renderSettingsTable().read(parsed.render, "/render");
   EXPECT_EQ(render.mode, "dvr");
 }
 

@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "fathom/analysis/BitmapFont.h"
+#include "fathom/image/BitmapFont.h"
 #include "fathom/analysis/IsovaluePersistence.h"
 
 namespace fathom {

@@ -7,6 +7,7 @@
 
 #include "EngineTestSupport.h"
 #include "TestData.h"
+#include "fathom/document/TransferFunction.h"
 #include "fathom/io/VolumeIO.h"
 #include "fathom/pipeline/Session.h"
 
@@ -27,7 +28,7 @@ TEST(ApplyCommand, EveryModeWritesTheReconstruction) {
   std::vector<TransferStep> steps{parseStepArgument("median"), parseStepArgument("gaussian:sigma=1.5"),
                                   parseStepArgument("laplacian_sharpen:strength=0.5"),
                                   parseStepArgument("window:low=0.1,high=0.9")};
-  Session reference(std::make_shared<const Volume>(input), TransferFunction{steps}, {.mode = EvaluationMode::Reconstruct});
+  Session reference(std::make_shared<const Volume>(input), Chain{steps}, {.mode = EvaluationMode::Reconstruct});
   auto expected = reference.evaluation()->evaluateVolume();
   for (const char* mode : {"reconstruct", "integrated", "hybrid"}) {
     auto output = directory / (std::string(mode) + ".nrrd");
@@ -60,7 +61,7 @@ TEST(ApplyCommand, ReadsTheTransferFunctionDocument) {
   ASSERT_EQ(test::runFathom("apply " + quoted(directory / "in.nrrd") + " -o " + quoted(directory / "out.nrrd") +
                             " --tf " + quoted(directory / "tf.json")),
             0);
-  Session reference(std::make_shared<const Volume>(input), tf, {.mode = EvaluationMode::Reconstruct});
+  Session reference(std::make_shared<const Volume>(input), tf.chain(), {.mode = EvaluationMode::Reconstruct});
   EXPECT_EQ(bitDifferences(*reference.evaluation()->evaluateVolume(), readVolume(directory / "out.nrrd").channel(0),
                            "tf document"), 0);
 }

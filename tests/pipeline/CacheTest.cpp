@@ -1,6 +1,8 @@
 // Caches, sessions, concurrency and cancellation, checked through the counters and the values.
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include <atomic>
 #include <random>
 #include <set>
@@ -24,14 +26,14 @@ std::shared_ptr<const Volume> noise(Index3 dims, uint32_t seed = 3) {
   return std::make_shared<const Volume>(test::makeNoiseVolume(dims, seed));
 }
 
-TransferFunction threeSteps() {
-  TransferFunction tf;
+Chain threeSteps() {
+  Chain tf;
   tf.steps = {sampleStep("median"), sampleStep("gaussian"), sampleStep("laplacian_sharpen")};
   return tf;
 }
 
 std::vector<float> reconstructed(const std::shared_ptr<const Volume>& volume, const std::vector<TransferStep>& steps) {
-  Session session(volume, TransferFunction{steps}, {.mode = EvaluationMode::Reconstruct});
+  Session session(volume, Chain{steps}, {.mode = EvaluationMode::Reconstruct});
   return *session.evaluation()->evaluateVolume();
 }
 
@@ -172,7 +174,7 @@ TEST(Cache, ConcurrentRequestsWhileParametersChange) {
   stepsB[2].params["strength"] = 1.5;
   auto expectedA = reconstructed(volume, stepsA);
   auto expectedB = reconstructed(volume, stepsB);
-  Session session(volume, TransferFunction{stepsA}, {.mode = EvaluationMode::Integrated, .brickSize = 8});
+  Session session(volume, Chain{stepsA}, {.mode = EvaluationMode::Integrated, .brickSize = 8});
   const uint64_t keyA = session.evaluation()->key();
   std::atomic<int> completed{0}, cancelled{0}, wrong{0};
   parallelFor(0, 48, 1, [&](int64_t begin, int64_t end) {
@@ -250,7 +252,7 @@ TEST(Cancellation, StopsBetweenBricksAndTheNextRequestFinishes) {
 
 TEST(Session, StatsAreJson) {
   auto volume = noise({20, 20, 20});
-  TransferFunction tf = threeSteps();
+  Chain tf = threeSteps();
   tf.groups = {{0, 1}};  // materialized; step 2 integrated
   Session session(volume, tf, {.mode = EvaluationMode::Hybrid});
   evaluateAll(session);
@@ -272,7 +274,7 @@ TEST(Session, RejectsBadEditsAndKeepsTheChain) {
   EXPECT_THROW(session.setStepParameter(0, "size", 4.0), ParameterError);
   EXPECT_THROW(session.setStepParameter(0, "sizee", 3.0), ParameterError);
   EXPECT_THROW(session.setStepParameter(7, "size", 3.0), ParameterError);
-  EXPECT_EQ(session.transferFunction(), threeSteps());
+  EXPECT_EQ(session.chain(), threeSteps());
   try {
     session.setStepParameter(1, "sigma", -2.0);
   } catch (const ParameterError& error) {
@@ -301,11 +303,8 @@ TEST(Session, ChannelsUseTheirOwnSteps) {
   std::mt19937 random(1);
   for (int channel = 0; channel < 2; ++channel)
     for (auto& value : volume->channel(channel)) value = float(random() % 1000) / 1000.0f;
-  TransferFunction tf = threeSteps();
-  ChannelSettings second;
-  second.channel = 1;
-  second.steps = std::vector<TransferStep>{sampleStep("mean")};
-  tf.channels.push_back(second);
+  Chain tf = threeSteps();
+  tf.channels.push_back({1, {sampleStep("mean")}});
   Session session(volume, tf);
   std::vector<float> zero(size_t(volume->voxelCount())), one(zero.size());
   session.evaluate(grid.bounds(), zero, 0);

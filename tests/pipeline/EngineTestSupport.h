@@ -8,7 +8,7 @@
 
 #include "fathom/ops/OperationRegistry.h"
 #include "fathom/pipeline/Evaluation.h"
-#include "fathom/pipeline/TransferFunction.h"
+#include "fathom/pipeline/Chain.h"
 
 namespace fathom::test {
 

@@ -88,15 +88,12 @@ TEST(CoarserLevel, DividesVoxelLengthsAndNothingElse) {
 }
 
 TEST(CoarserLevel, ScalesEveryChannelsOwnStepsAndStaysValid) {
-  TransferFunction tf;
+  Chain tf;
   tf.steps = {parseStepArgument("median:size=5"), parseStepArgument("gaussian:sigma=3")};
-  ChannelSettings own;
-  own.channel = 1;
-  own.steps = std::vector<TransferStep>{parseStepArgument("mean:size=7")};
-  tf.channels.push_back(own);
-  TransferFunction coarse = atCoarserLevel(tf, 2);
+  tf.channels.push_back({1, {parseStepArgument("mean:size=7")}});
+  Chain coarse = atCoarserLevel(tf, 2);
   EXPECT_DOUBLE_EQ(number(coarse.steps[1], "sigma"), 1.5);
-  EXPECT_DOUBLE_EQ(number(coarse.channels[0].steps->at(0), "size"), 3);  // 3.5 to the nearest odd
+  EXPECT_DOUBLE_EQ(number(coarse.channels[0].steps.at(0), "size"), 3);  // 3.5 to the nearest odd
   for (size_t index = 0; index < coarse.steps.size(); ++index)
     EXPECT_NO_THROW(validateStep(coarse.steps[index], "/steps/" + std::to_string(index)));
 }
@@ -107,7 +104,7 @@ TEST(SessionPreview, IsTheChainOnTheCoarserLevelAndFollowsEdits) {
   auto ramp = [](double x, double y, double z) { return x + 2 * y + 3 * z; };
   auto volume = std::make_shared<const Volume>(
       test::makeVolume({64, 64, 64}, [&](int64_t x, int64_t y, int64_t z) { return ramp(double(x), double(y), double(z)); }));
-  TransferFunction tf;
+  Chain tf;
   tf.steps = {parseStepArgument("gaussian:sigma=2"), parseStepArgument("intensity_map:points=[[0,0],[400,800]]")};
   for (EvaluationMode mode : {EvaluationMode::Reconstruct, EvaluationMode::Integrated}) {
     SessionOptions options;

@@ -2,7 +2,7 @@
 
 #include "RenderTestSupport.h"
 #include "fathom/core/Error.h"
-#include "fathom/render/ImageCompare.h"
+#include "ImageCompare.h"
 #include "fathom/render/VolumeRenderer.h"
 
 namespace fathom {

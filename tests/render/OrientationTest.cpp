@@ -5,7 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "RenderTestSupport.h"
-#include "fathom/render/ImageCompare.h"
+#include "ImageCompare.h"
 #include "fathom/render/VolumeRenderer.h"
 
 namespace fathom {

@@ -5,8 +5,8 @@
 
 #include "TestData.h"
 #include "fathom/io/VolumeIO.h"
-#include "fathom/render/Image.h"
-#include "fathom/render/ImageCompare.h"
+#include "fathom/image/Image.h"
+#include "ImageCompare.h"
 
 namespace fathom {
 namespace {

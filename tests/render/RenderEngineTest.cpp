@@ -7,8 +7,8 @@
 #include "RenderTestSupport.h"
 #include "fathom/core/Error.h"
 #include "fathom/pipeline/EvaluationMode.h"
-#include "fathom/render/ImageCompare.h"
-#include "fathom/render/RenderScene.h"
+#include "ImageCompare.h"
+#include "fathom/scene/RenderScene.h"
 
 namespace fathom {
 namespace {

@@ -14,6 +14,7 @@
 #include "commands/Commands.h"
 #include "fathom/core/Error.h"
 #include "fathom/io/OutputFile.h"
+#include "fathom/document/TransferFunction.h"
 #include "fathom/pipeline/Session.h"
 
 namespace fathom::app {
@@ -77,7 +78,7 @@ int runApply(const ApplyArgs& args) {
   options.mode = mode;
   options.expectedFraction = 1.0;  // apply reads every voxel
   if (!args.memory.empty()) options.memoryBudget = parseMemorySize(args.memory);
-  Session session(volume, tf, options);
+  Session session(volume, tf.chain(), options);
   if (args.memory.empty() && mode != EvaluationMode::Reconstruct) {
     // Streaming slab by slab needs, per brick-cached step, the layer of bricks being computed and
     // the layers just below and above it (halos); anything more only lets finished slabs linger.

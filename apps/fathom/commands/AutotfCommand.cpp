@@ -9,7 +9,7 @@
 
 #include "commands/CommandLine.h"
 #include "commands/Commands.h"
-#include "fathom/analysis/AutoTransferFunction.h"
+#include "fathom/document/AutoTransferFunction.h"
 #include "fathom/core/Error.h"
 #include "fathom/io/OutputFile.h"
 

@@ -18,5 +18,6 @@ void addSliceCommand(CLI::App& app, Action& action);
 void addHistogramCommand(CLI::App& app, Action& action);
 void addIsovaluesCommand(CLI::App& app, Action& action);
 void addAutotfCommand(CLI::App& app, Action& action);
+void addSettingsCommand(CLI::App& app, Action& action);
 
 }  // namespace fathom::app

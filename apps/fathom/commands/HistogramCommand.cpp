@@ -10,6 +10,7 @@
 #include "fathom/analysis/PeakFinding.h"
 #include "fathom/analysis/Smoothing.h"
 #include "fathom/core/Error.h"
+#include "fathom/document/TransferFunction.h"
 #include "fathom/pipeline/Session.h"
 
 namespace fathom::app {
@@ -45,7 +46,7 @@ int runHistogram(const HistogramArgs& args) {
     SessionOptions options;
     options.mode = EvaluationMode::Reconstruct;
     options.expectedFraction = 1.0;
-    Session session(loaded, tf, options);
+    Session session(loaded, tf.chain(), options);
     processed = session.evaluation(args.channel)->evaluateVolume();
     values = *processed;
   }

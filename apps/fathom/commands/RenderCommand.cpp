@@ -10,12 +10,12 @@
 
 #include "commands/CommandLine.h"
 #include "commands/Commands.h"
+#include "commands/SettingFlags.h"
 #include "fathom/core/Error.h"
 #include "fathom/core/Parallel.h"
 #include "fathom/io/OutputFile.h"
 #include "fathom/pipeline/EvaluationMode.h"
-#include "fathom/render/RenderScene.h"
-#include "fathom/render/ColorName.h"
+#include "fathom/scene/RenderScene.h"
 #include "fathom/render/Colormap.h"
 #include "fathom/render/VolumeRenderer.h"
 
@@ -27,26 +27,17 @@ struct RenderArgs {
   std::string output;
   std::vector<std::string> steps;
   std::string transferFunction;
-  std::optional<std::string> mode, evaluation, colormap, shading, background, size, projection;
-  std::optional<double> azimuth, elevation, zoom, gradientThreshold, sampleDistance, opacityScale, fieldOfView;
-  std::vector<double> isoValues, range;
+  std::optional<std::string> evaluation;
+  std::unique_ptr<SettingFlags<RenderSettings>> renderFlags;
+  std::unique_ptr<SettingFlags<ColoringSettings>> coloringFlags;
   std::optional<int> channel;
-  bool stats = false, force = false, indexAxes = false, preview = false;
+  bool stats = false, force = false, preview = false;
   int turntable = 0;
   int jpegQuality = 90;
 };
 
 double secondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-
-std::pair<int, int> parseSize(const std::string& text) {
-  int width = 0, height = 0;
-  char separator = 0, extra = 0;
-  if (std::sscanf(text.c_str(), "%d%c%d%c", &width, &separator, &height, &extra) != 3 ||
-      (separator != 'x' && separator != 'X') || width < 1 || height < 1 || width > 16384 || height > 16384)
-    throw ParameterError("--size: '" + text + "' is not WIDTHxHEIGHT (1..16384 each), e.g. 512x512");
-  return {width, height};
 }
 
 bool isJpeg(const std::filesystem::path& path) {
@@ -78,18 +69,7 @@ int runRender(const RenderArgs& args) {
   RenderScene scene = makeRenderScene(volume, tf, options);
   RenderSettings& settings = scene.settings;
   // The command line overrides the document's render section.
-  if (args.mode) settings.mode = *args.mode;
-  if (args.azimuth) settings.view.azimuth = *args.azimuth;
-  if (args.elevation) settings.view.elevation = *args.elevation;
-  if (args.zoom) settings.view.zoom = *args.zoom;
-  if (args.fieldOfView) settings.view.fieldOfView = *args.fieldOfView;
-  if (args.projection) settings.view.perspective = *args.projection == "perspective";
-  if (args.size) std::tie(settings.view.width, settings.view.height) = parseSize(*args.size);
-  if (args.background) settings.background = parseColor(*args.background, "--background");
-  if (!args.isoValues.empty()) settings.isoValues = args.isoValues;
-  if (args.gradientThreshold) settings.gradientThreshold = *args.gradientThreshold;
-  if (args.sampleDistance) settings.sampleDistance = *args.sampleDistance;
-  if (args.indexAxes) settings.orientation = false;
+  args.renderFlags->apply(settings);
   if (settings.mode == "iso" && settings.isoValues.empty())
     throw ParameterError("render: --mode iso needs --iso V[,V...] (or iso_values in the document's render section)");
 
@@ -100,10 +80,7 @@ int runRender(const RenderArgs& args) {
   std::vector<RenderChannel> renderChannels = args.preview ? scene.previewChannels() : scene.channels;
   for (int channel = 0; channel < channels; ++channel) {
     ColoringSettings& coloring = renderChannels[size_t(channel)].coloring;
-    if (args.colormap) coloring.colormap = *args.colormap;
-    if (args.shading) coloring.shading = *args.shading == "on";
-    if (args.opacityScale) coloring.opacityScale = *args.opacityScale;
-    if (args.range.size() == 2) coloring.range = std::array<double, 2>{args.range[0], args.range[1]};
+    args.coloringFlags->apply(coloring);
     if (args.channel) coloring.visible = *args.channel == channel;
   }
   std::vector<bool> visible;
@@ -171,38 +148,15 @@ void addRenderCommand(CLI::App& app, Action& action) {
       ->required();
   command->add_option("--step", args->steps, "a processing step, e.g. gaussian:sigma=1.5 (repeatable, in order)");
   command->add_option("--tf", args->transferFunction, "transfer-function document (JSON)");
-  command->add_option("--mode", args->mode, "dvr, mip, minip, average, attenuated_mip, iso, boundary")
-      ->check(CLI::IsMember({"dvr", "mip", "minip", "average", "attenuated_mip", "iso", "boundary"}));
   command->add_option("--eval", args->evaluation, "evaluation: reconstruct, integrated, hybrid")
       ->check(CLI::IsMember({"reconstruct", "integrated", "hybrid"}));
-  command->add_option("--azimuth", args->azimuth, "camera azimuth in degrees about +z (default 30)");
-  command->add_option("--elevation", args->elevation, "camera elevation in degrees (default 20)")
-      ->check(CLI::Range(-90.0, 90.0));
-  command->add_option("--zoom", args->zoom, "zoom factor; 1 fits the volume (default 1)")->check(CLI::PositiveNumber);
-  command->add_option("--projection", args->projection, "perspective or orthographic")
-      ->check(CLI::IsMember({"perspective", "orthographic"}));
-  command->add_option("--fov", args->fieldOfView, "perspective field of view in degrees (default 30)")
-      ->check(CLI::Range(1.0, 170.0));
-  command->add_option("--size", args->size, "image size WIDTHxHEIGHT (default 512x512)");
-  command->add_option("--colormap", args->colormap, "colormap: grey, viridis, magma, inferno, plasma, cividis, ...");
-  command->add_option("--range", args->range, "intensities at the colormap's ends: LOW,HIGH")->delimiter(',')->expected(2);
-  command->add_option("--opacity-scale", args->opacityScale, "multiplies the opacity table (default 1)")
-      ->check(CLI::NonNegativeNumber);
-  command->add_option("--shading", args->shading, "gradient shading on or off")->check(CLI::IsMember({"on", "off"}));
-  command->add_option("--iso", args->isoValues, "iso mode: iso-values V[,V...]")->delimiter(',');
-  command->add_option("--gradient-threshold", args->gradientThreshold,
-                      "boundary mode: only samples whose gradient magnitude (intensity per physical unit) exceeds G")
-      ->check(CLI::NonNegativeNumber);
-  command->add_option("--background", args->background, "background color: black, white, transparent, #rrggbb");
+  // Every render and coloring setting's flag, from their descriptions (fathom settings).
+  args->renderFlags = std::make_unique<SettingFlags<RenderSettings>>(*command, renderSettingsTable());
+  args->coloringFlags = std::make_unique<SettingFlags<ColoringSettings>>(*command, coloringSettingsTable());
   command->add_option("--channel", args->channel, "render only this channel (default: all, composited)");
-  command->add_option("--sample-distance", args->sampleDistance,
-                      "distance between samples along a ray, in smallest voxel spacings (default 0.5)")
-      ->check(CLI::PositiveNumber);
   command->add_option("--turntable", args->turntable, "write N frames around the volume (OUT_000.png ...)")
       ->check(CLI::NonNegativeNumber);
   command->add_option("--jpeg-quality", args->jpegQuality, "JPEG quality 1..100 (default 90)")->check(CLI::Range(1, 100));
-  command->add_flag("--index-axes", args->indexAxes,
-                    "show the voxel index axes as stored, ignoring the file's orientation (direction cosines)");
   command->add_flag("--preview", args->preview,
                     "render the preview level: the volume downsampled (2x for 256^3), the chain's voxel lengths scaled");
   command->add_flag("--stats", args->stats, "print timings and work counts as JSON");

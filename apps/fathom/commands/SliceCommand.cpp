@@ -4,12 +4,13 @@
 
 #include "commands/CommandLine.h"
 #include "commands/Commands.h"
+#include "commands/SettingFlags.h"
 #include "fathom/core/Error.h"
 #include "fathom/render/Colormap.h"
 #include "fathom/render/SliceRenderer.h"
 #include "fathom/io/OutputFile.h"
 #include "fathom/pipeline/EvaluationMode.h"
-#include "fathom/render/RenderScene.h"
+#include "fathom/scene/RenderScene.h"
 
 namespace fathom::app {
 namespace {
@@ -21,8 +22,8 @@ struct SliceArgs {
   std::optional<int64_t> index;
   std::vector<std::string> steps;
   std::string transferFunction;
-  std::optional<std::string> colormap, evaluation;
-  std::vector<double> range;
+  std::optional<std::string> evaluation;
+  std::unique_ptr<SettingFlags<ColoringSettings>> coloringFlags;
   int channel = 0;
   bool force = false;
 };
@@ -44,9 +45,8 @@ int runSlice(const SliceArgs& args) {
   RenderScene scene = makeRenderScene(volume, tf, options);
   RenderChannel& channel = scene.channels[size_t(args.channel)];
   ColoringSettings coloring = channel.coloring;
-  if (args.colormap) coloring.colormap = *args.colormap;
-  std::array<double, 2> range = *channel.fallbackRange;
-  if (args.range.size() == 2) range = {args.range[0], args.range[1]};
+  args.coloringFlags->apply(coloring);
+  std::array<double, 2> range = coloring.range ? *coloring.range : *channel.fallbackRange;
   Field& field = *channel.field;
   Image image = renderSlice(field, coloring, range, axis, index);
   std::filesystem::path output = args.output;
@@ -69,8 +69,8 @@ void addSliceCommand(CLI::App& app, Action& action) {
   command->add_option("--tf", args->transferFunction, "transfer-function document (JSON)");
   command->add_option("--eval", args->evaluation, "evaluation: reconstruct, integrated, hybrid")
       ->check(CLI::IsMember({"reconstruct", "integrated", "hybrid"}));
-  command->add_option("--colormap", args->colormap, "colormap (default grey)");
-  command->add_option("--range", args->range, "intensities at the colormap's ends: LOW,HIGH")->delimiter(',')->expected(2);
+  args->coloringFlags =
+      std::make_unique<SettingFlags<ColoringSettings>>(*command, coloringSettingsTable(), std::set<std::string>{"colormap", "range"});
   command->add_option("--channel", args->channel, "channel to show (default 0)");
   command->add_flag("--force", args->force, "overwrite an existing image");
   command->callback([args, &action] { action = [args] { return runSlice(*args); }; });

@@ -8,7 +8,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "fathom/analysis/BitmapFont.h"
+#include "fathom/image/BitmapFont.h"
 #include "fathom/core/Error.h"
 #include "fathom/io/OutputFile.h"
 

@@ -10,7 +10,7 @@
 
 #include "fathom/analysis/BoundaryIsovalues.h"
 #include "fathom/analysis/Histogram.h"
-#include "fathom/render/Image.h"
+#include "fathom/image/Image.h"
 
 namespace fathom {
 

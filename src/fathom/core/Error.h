@@ -30,10 +30,23 @@ class IoError : public Error {
   using Error::Error;
 };
 
-// A parameter or option is out of range, unknown, or of the wrong type.
+// A parameter or option is out of range, unknown, or of the wrong type. Errors found in a
+// document or request carry the JSON path of the value (at()), so a server can point at it
+// without reading the message.
 class ParameterError : public Error {
  public:
   using Error::Error;
+  // "path: message", with path() = `path` ("/render/view/width", "--fov").
+  static ParameterError at(const std::string& path, const std::string& message) {
+    return ParameterError((path.empty() ? std::string("/") : path) + ": " + message, path);
+  }
+  // The same error with `prefix: ` before its message (the file it came from); the path stays.
+  ParameterError prefixed(const std::string& prefix) const { return ParameterError(prefix + ": " + what(), path_); }
+  const std::string& path() const { return path_; }
+
+ private:
+  ParameterError(const std::string& message, std::string path) : Error(message), path_(std::move(path)) {}
+  std::string path_;
 };
 
 // An allocation was refused before it was attempted because it would exceed the memory available.

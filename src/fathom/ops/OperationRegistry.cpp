@@ -82,6 +82,25 @@ const OperationInfo* findOperation(std::string_view name) {
   return found ? &found->describe() : nullptr;
 }
 
+const OperationInfo& operationOrThrow(std::string_view name, const std::string& path) {
+  if (const OperationInfo* info = findOperation(name)) return *info;
+  std::string names;
+  for (const auto* candidate : allOperations()) names += (names.empty() ? "" : ", ") + candidate->name;
+  throw ParameterError::at(path, "unknown operation '" + std::string(name) + "' (known: " + names + ")");
+}
+
+const ParamSpec* findParameter(const OperationInfo& info, std::string_view name) {
+  for (const auto& spec : info.params)
+    if (spec.name == name) return &spec;
+  return nullptr;
+}
+
+std::string knownParameters(const OperationInfo& info) {
+  std::string names;
+  for (const auto& spec : info.params) names += (names.empty() ? "" : ", ") + spec.name;
+  return names.empty() ? "this operation takes none" : "expected " + names;
+}
+
 std::unique_ptr<Operation> createOperation(std::string_view name, const ParamMap& given, const SourceInfo& source,
                                            const std::string& context) {
   const Entry* found = findEntry(name);

@@ -15,6 +15,13 @@ std::vector<const OperationInfo*> allOperations();
 // The description of `name`, or nullptr.
 const OperationInfo* findOperation(std::string_view name);
 
+// The description of `name`; throws ParameterError at `path` listing the known names.
+const OperationInfo& operationOrThrow(std::string_view name, const std::string& path);
+// The spec of parameter `name` of `info`, or nullptr.
+const ParamSpec* findParameter(const OperationInfo& info, std::string_view name);
+// "expected sigma, physical" or "this operation takes none", for messages.
+std::string knownParameters(const OperationInfo& info);
+
 // Validates `given` against the operation's specs (ParameterError naming `context` and the
 // parameter) and builds the operation. Throws ParameterError for an unknown name.
 std::unique_ptr<Operation> createOperation(std::string_view name, const ParamMap& given, const SourceInfo& source,

@@ -70,21 +70,22 @@ ParamSet validateParameters(const std::vector<ParamSpec>& specs, const ParamMap&
     if (!known) {
       std::string names;
       for (const auto& spec : specs) names += (names.empty() ? "" : ", ") + spec.name;
-      throw ParameterError(context + ": unknown parameter '" + name + "'" +
-                           (names.empty() ? " (this operation takes none)" : " (expected " + names + ")"));
+      throw ParameterError::at(context, "unknown parameter '" + name + "'" +
+                                            (names.empty() ? " (this operation takes none)" : " (expected " + names + ")"));
     }
   }
   ParamMap values;
   for (const auto& spec : specs) {
     auto found = given.find(spec.name);
     if (found == given.end()) {
-      if (spec.required) throw ParameterError(context + ": parameter '" + spec.name + "' is required (" + describeRange(spec) + ")");
+      if (spec.required)
+        throw ParameterError::at(context, "parameter '" + spec.name + "' is required (" + describeRange(spec) + ")");
       if (!spec.optional) values[spec.name] = spec.defaultValue;
       continue;
     }
     const ParamValue& value = found->second;
     auto fail = [&](const std::string& why) {
-      throw ParameterError(context + ": parameter '" + spec.name + "' " + why + "; allowed: " + describeRange(spec));
+      throw ParameterError::at(context, "parameter '" + spec.name + "' " + why + "; allowed: " + describeRange(spec));
     };
     switch (spec.type) {
       case ParamType::Number:

@@ -58,12 +58,11 @@ TransferStep atCoarserLevel(const TransferStep& step, int factor) {
   return coarse;
 }
 
-TransferFunction atCoarserLevel(const TransferFunction& transferFunction, int factor) {
-  TransferFunction coarse = transferFunction;
+Chain atCoarserLevel(const Chain& chain, int factor) {
+  Chain coarse = chain;
   for (TransferStep& step : coarse.steps) step = atCoarserLevel(step, factor);
-  for (ChannelSettings& channel : coarse.channels)
-    if (channel.steps)
-      for (TransferStep& step : *channel.steps) step = atCoarserLevel(step, factor);
+  for (ChannelChain& channel : coarse.channels)
+    for (TransferStep& step : channel.steps) step = atCoarserLevel(step, factor);
   return coarse;
 }
 

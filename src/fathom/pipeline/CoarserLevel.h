@@ -1,10 +1,10 @@
 #pragma once
-// The same transfer function for a level of the volume `factor` times coarser (downsample()):
+// The same chain for a level of the volume `factor` times coarser (downsample()):
 // every parameter its operation marks as a length in voxels (ParamSpec::voxelLength) is divided
 // by the factor, rounded to an allowed value, so a preview of the chain smooths over the same
-// physical distances as the chain itself. Everything else (strengths, iterations, intensities,
-// coloring, render settings) stays as it is.
-#include "fathom/pipeline/TransferFunction.h"
+// physical distances as the chain itself. Everything else (strengths, iterations, intensities)
+// stays as it is.
+#include "fathom/pipeline/Chain.h"
 
 namespace fathom {
 
@@ -13,6 +13,6 @@ namespace fathom {
 // all of a step's optional alternatives are absent (gaussian without any sigma), the first one's
 // default is what applies, so it is the one scaled.
 TransferStep atCoarserLevel(const TransferStep& step, int factor);
-TransferFunction atCoarserLevel(const TransferFunction& transferFunction, int factor);
+Chain atCoarserLevel(const Chain& chain, int factor);
 
 }  // namespace fathom

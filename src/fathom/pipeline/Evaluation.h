@@ -21,7 +21,7 @@
 #include "fathom/pipeline/Engine.h"
 #include "fathom/pipeline/EvaluationMode.h"
 #include "fathom/pipeline/Field.h"
-#include "fathom/pipeline/TransferFunction.h"
+#include "fathom/pipeline/Chain.h"
 
 namespace fathom {
 

@@ -1,5 +1,7 @@
 #include "fathom/pipeline/Session.h"
 
+#include <nlohmann/json.hpp>
+
 #include "fathom/core/Error.h"
 #include "fathom/ops/OperationRegistry.h"
 #include "fathom/pipeline/CoarserLevel.h"
@@ -13,30 +15,30 @@ namespace {
 // evicts the old ones as soon as an edit replaces them, and their memory (BufferPool) serves the
 // following edit without fresh pages, which cost more than the kernels here. Never more than an
 // eighth of the session's budget (materialized results may take half of a budget).
-size_t previewSteps(const TransferFunction& transferFunction) { return std::min<size_t>(transferFunction.steps.size(), 4); }
+size_t previewSteps(const Chain& chain) { return std::min<size_t>(chain.steps.size(), 4); }
 uint64_t previewBudget(uint64_t sessionBudget, const Volume& level, size_t steps) {
   const uint64_t share = (sessionBudget ? sessionBudget : defaultMemoryBudget()) / 8;
   return std::min(share, 2 * (steps + 1) * level.memoryBytes());
 }
 }  // namespace
 
-Session::Session(std::shared_ptr<const Volume> volume, TransferFunction transferFunction, SessionOptions options)
+Session::Session(std::shared_ptr<const Volume> volume, Chain chain, SessionOptions options)
     : engine_(std::make_shared<Engine>(std::move(volume),
                                        EngineOptions{options.memoryBudget, options.brickSize, options.recycledVolumes})),
-      transferFunction_(std::move(transferFunction)),
+      chain_(std::move(chain)),
       options_(options) {
   if (options_.previewVoxels > 0)
     while (engine_->volume().voxelCount() > options_.previewVoxels * int64_t(previewFactor_) * previewFactor_ * previewFactor_)
       previewFactor_ *= 2;
-  for (const auto& settings : transferFunction_.channels)
-    if (settings.channel >= engine_->volume().channelCount())
+  for (const auto& settings : chain_.channels)
+    if (settings.channel < 0 || settings.channel >= engine_->volume().channelCount())
       throw ParameterError("/channels: channel " + std::to_string(settings.channel) + " does not exist (the volume has " +
                            std::to_string(engine_->volume().channelCount()) + ")");
 }
 
-TransferFunction Session::transferFunction() const {
+Chain Session::chain() const {
   std::lock_guard lock(mutex_);
-  return transferFunction_;
+  return chain_;
 }
 
 EvaluationMode Session::mode() const {
@@ -51,14 +53,13 @@ void Session::supersede() {
 }
 
 std::vector<TransferStep>& Session::editableSteps(int channel) {
-  return channel < 0 ? transferFunction_.steps : transferFunction_.mutableStepsFor(channel);
+  return channel < 0 ? chain_.steps : chain_.mutableStepsFor(channel);
 }
 
-void Session::setTransferFunction(TransferFunction transferFunction) {
-  for (size_t index = 0; index < transferFunction.steps.size(); ++index)
-    validateStep(transferFunction.steps[index], "/steps/" + std::to_string(index));
+void Session::setChain(Chain chain) {
+  for (size_t index = 0; index < chain.steps.size(); ++index) validateStep(chain.steps[index], "/steps/" + std::to_string(index));
   std::lock_guard lock(mutex_);
-  transferFunction_ = std::move(transferFunction);
+  chain_ = std::move(chain);
   supersede();
 }
 
@@ -67,7 +68,7 @@ void Session::setSteps(std::vector<TransferStep> steps, int channel) {
   std::lock_guard lock(mutex_);
   editableSteps(channel) = std::move(steps);
   // Document groups refer to step indices; a new step list makes them meaningless.
-  if (channel < 0) transferFunction_.groups.clear();
+  if (channel < 0) chain_.groups.clear();
   supersede();
 }
 
@@ -104,7 +105,7 @@ void Session::setMode(EvaluationMode mode) {
 void Session::setMemoryBudget(uint64_t bytes) {
   engine_->setMemoryBudget(bytes);
   std::lock_guard lock(previewMutex_);
-  if (preview_) preview_->setMemoryBudget(previewBudget(bytes, preview_->volume(), previewSteps(preview_->transferFunction())));
+  if (preview_) preview_->setMemoryBudget(previewBudget(bytes, preview_->volume(), previewSteps(preview_->chain())));
 }
 
 void Session::setExpectedFraction(double fraction) {
@@ -133,10 +134,9 @@ std::shared_ptr<const Evaluation> Session::evaluation(int channel) {
     if (auto found = evaluations_.find(channel); found != evaluations_.end()) return found->second;
     generation = generation_->load();
     request.channel = channel;
-    request.steps = transferFunction_.stepsFor(channel);
+    request.steps = chain_.stepsFor(channel);
     request.mode = options_.mode;
-    bool ownSteps = &transferFunction_.stepsFor(channel) != &transferFunction_.steps;
-    if (!ownSteps) request.groups = transferFunction_.groups;
+    if (!chain_.hasOwnSteps(channel)) request.groups = chain_.groups;
     request.expectedFraction = options_.expectedFraction;
     request.token = CancelToken(generation_, generation);
   }
@@ -166,22 +166,22 @@ std::shared_ptr<Field> Session::field(int channel) {
 std::shared_ptr<Session> Session::previewSession() {
   std::lock_guard previewLock(previewMutex_);
   if (preview_) return preview_;
-  TransferFunction transferFunction;
+  Chain chain;
   SessionOptions options;
   {
     std::lock_guard lock(mutex_);
-    transferFunction = transferFunction_;
+    chain = chain_;
     options = options_;
   }
   auto coarse = std::make_shared<const Volume>(downsample(volume(), previewFactor_));
-  const size_t steps = previewSteps(transferFunction);
+  const size_t steps = previewSteps(chain);
   options.memoryBudget = previewBudget(options.memoryBudget, *coarse, steps);
   options.previewVoxels = 0;
   // The first chain and the first edit's results (an edit of step k recomputes steps k.. whole)
   // find their memory faulted in already, made now with the level; later edits take the memory
   // of the results they evicted.
   options.recycledVolumes = 2 * steps + 2;
-  auto preview = std::make_shared<Session>(coarse, atCoarserLevel(transferFunction, previewFactor_), options);
+  auto preview = std::make_shared<Session>(coarse, atCoarserLevel(chain, previewFactor_), options);
   preview->engine()->volumeBuffers().reserve(size_t(coarse->voxelCount()), 2 * steps);
   // Window and threshold map the source's value range; averaging narrows it, so the level keeps
   // the full volume's, and the preview's colors match the image that follows it.
@@ -196,17 +196,17 @@ std::shared_ptr<Session> Session::previewSession() {
 std::shared_ptr<Field> Session::previewField(int channel) {
   if (previewFactor_ == 1) return field(channel);
   std::shared_ptr<Session> preview = previewSession();
-  TransferFunction wanted;
+  Chain wanted;
   {
     std::lock_guard lock(mutex_);
-    wanted = atCoarserLevel(transferFunction_, previewFactor_);
+    wanted = atCoarserLevel(chain_, previewFactor_);
   }
   // Every step materialized whole, whatever this session's mode: on a level this small a whole
   // step costs a few milliseconds, less than computing it brick by brick, and an edit recomputes
   // only the steps from the edited one on.
   wanted.groups.clear();
   for (int step = 0; step < int(wanted.steps.size()); ++step) wanted.groups.push_back({step});
-  if (preview->transferFunction() != wanted) preview->setTransferFunction(std::move(wanted));
+  if (preview->chain() != wanted) preview->setChain(std::move(wanted));
   preview->setMode(EvaluationMode::Hybrid);
   return preview->field(channel);
 }
@@ -221,7 +221,7 @@ SessionStats Session::stats(int channel) const {
     std::lock_guard lock(mutex_);
     stats.mode = std::string(toString(options_.mode));
     if (auto found = evaluations_.find(channel); found != evaluations_.end()) current = found->second;
-    steps = transferFunction_.stepsFor(channel);
+    steps = chain_.stepsFor(channel);
   }
   stats.channel = channel;
   stats.memoryBudget = engine_->memoryBudget();

@@ -1,9 +1,9 @@
 #pragma once
-// An exploration session: one volume, one transfer function, the caches, and the evaluation mode.
+// An exploration session: one volume, one chain of steps, the caches, and the evaluation mode.
 // Front ends (the command, the renderer, later the browser UI) edit parameters and ask for fields
 // or regions; the session keeps whatever unchanged upstream steps computed.
 //
-//   Session session(volume, readTransferFunction("tf.json"), {.mode = EvaluationMode::Integrated});
+//   Session session(volume, readTransferFunction("tf.json").chain(), {.mode = EvaluationMode::Integrated});
 //   auto field = session.field(0);          // LazyField (integrated/hybrid) or DenseField
 //   field->ensure(box);                     // compute what the renderer needs
 //   session.setStepParameter(2, "strength", 0.8);   // steps 0..1 stay cached
@@ -16,11 +16,13 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <nlohmann/json_fwd.hpp>
+
 #include <span>
 
 #include "fathom/pipeline/Evaluation.h"
 #include "fathom/pipeline/StepCounters.h"
-#include "fathom/pipeline/TransferFunction.h"
+#include "fathom/pipeline/Chain.h"
 
 namespace fathom {
 
@@ -38,17 +40,17 @@ struct SessionOptions {
 
 class Session {
  public:
-  Session(std::shared_ptr<const Volume> volume, TransferFunction transferFunction = {}, SessionOptions options = {});
+  Session(std::shared_ptr<const Volume> volume, Chain chain = {}, SessionOptions options = {});
 
   const Volume& volume() const { return engine_->volume(); }
-  TransferFunction transferFunction() const;
+  Chain chain() const;
   EvaluationMode mode() const;
   const std::shared_ptr<Engine>& engine() const { return engine_; }
 
   // Edits. Each is validated first (ParameterError with the JSON path, nothing changed on error)
-  // and supersedes earlier requests. `channel` -1 edits the document's steps; a channel index edits
-  // that channel's own step list when it has one (the document's otherwise).
-  void setTransferFunction(TransferFunction transferFunction);
+  // and supersedes earlier requests. `channel` -1 edits the chain's steps; a channel index edits
+  // that channel's own step list when it has one (the chain's otherwise).
+  void setChain(Chain chain);
   void setSteps(std::vector<TransferStep> steps, int channel = -1);
   void setStepParameter(size_t step, const std::string& name, ParamValue value, int channel = -1);
   void setStepEnabled(size_t step, bool enabled, int channel = -1);
@@ -85,7 +87,7 @@ class Session {
 
   std::shared_ptr<Engine> engine_;
   mutable std::mutex mutex_;  // guards everything below; never held while computing
-  TransferFunction transferFunction_;
+  Chain chain_;
   SessionOptions options_;
   std::shared_ptr<std::atomic<uint64_t>> generation_ = std::make_shared<std::atomic<uint64_t>>(0);
   std::map<int, std::shared_ptr<const Evaluation>> evaluations_;

@@ -1,11 +1,14 @@
 #pragma once
 // The coloring step and the view: plain data, part of the transfer-function document ("coloring"
-// and "render" sections). Their JSON form is read and written by RenderSettingsJson.h, which the
-// document parser calls, so the render module alone decides these fields.
+// and "render" sections). Each field is described once, in the tables below (RenderSettings.cpp):
+// the document's reader and writer, the command-line flags, the docs and the schemas come from
+// them.
 #include <array>
 #include <optional>
 #include <string>
 #include <vector>
+
+#include "fathom/settings/SettingTable.h"
 
 namespace fathom {
 
@@ -20,10 +23,11 @@ struct ColorLayer {
   // thin the boundary is in space (the sample's opacity grows with the gradient magnitude, so a
   // noisy plateau inside the interval stays clear). Otherwise opacity is per unit distance.
   bool surface = false;
+  friend bool operator==(const ColorLayer&, const ColorLayer&) = default;
 };
 
 struct ColoringSettings {
-  std::string colormap = "grey";              // grey, viridis, magma, inferno, plasma, hot, cool, ...
+  std::string colormap = "grey";              // a name of colormapNames()
   std::optional<std::array<double, 2>> range;  // intensities mapped to the colormap's ends; default: the field's range
   std::vector<std::array<double, 2>> opacityPoints;  // [intensity, opacity]; empty: linear ramp over `range`
   double opacityScale = 1;                     // multiplies the opacity table
@@ -31,6 +35,7 @@ struct ColoringSettings {
   bool shading = true;                         // Blinn-Phong from the processed field's gradient
   double ambient = 0.25, diffuse = 0.7, specular = 0.3, shininess = 24;
   bool visible = true;                         // a channel can be switched off without losing its coloring
+  friend bool operator==(const ColoringSettings&, const ColoringSettings&) = default;
 };
 
 struct ViewSettings {
@@ -40,10 +45,11 @@ struct ViewSettings {
   bool perspective = true;
   double fieldOfView = 30;                // degrees, perspective only
   int width = 512, height = 512;
+  friend bool operator==(const ViewSettings&, const ViewSettings&) = default;
 };
 
 struct RenderSettings {
-  std::string mode = "dvr";  // dvr, mip, minip, average, attenuated_mip, iso, boundary
+  std::string mode = "dvr";  // a name of renderModes() (RenderMode.h)
   ViewSettings view;
   double sampleDistance = 0.5;  // in units of the smallest voxel spacing
   std::array<double, 4> background{0, 0, 0, 1};
@@ -57,6 +63,13 @@ struct RenderSettings {
   // Orient the volume by its direction cosines (the scanner's or patient's axes, +z up), as the
   // file says; false: index axes x, y, z as stored.
   bool orientation = true;
+  friend bool operator==(const RenderSettings&, const RenderSettings&) = default;
 };
+
+// The descriptions of every field above (key, flag, type, range, unit, help, rules).
+const SettingTable<ColorLayer>& colorLayerTable();
+const SettingTable<ColoringSettings>& coloringSettingsTable();
+const SettingTable<ViewSettings>& viewSettingsTable();
+const SettingTable<RenderSettings>& renderSettingsTable();
 
 }  // namespace fathom

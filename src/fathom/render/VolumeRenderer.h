@@ -17,7 +17,7 @@
 #include <vector>  // before Field.h, which uses std::vector without including it
 
 #include "fathom/pipeline/Field.h"
-#include "fathom/render/Image.h"
+#include "fathom/image/Image.h"
 #include "fathom/render/RenderSettings.h"
 
 namespace fathom {

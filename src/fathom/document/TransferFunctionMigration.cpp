@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "fathom/core/Error.h"
-#include "fathom/pipeline/TransferFunction.h"
+#include "fathom/document/TransferFunction.h"
 
 namespace fathom {
 
@@ -12,7 +12,7 @@ using nlohmann::json;
 
 namespace {
 
-[[noreturn]] void fail(const std::string& path, const std::string& why) { throw ParameterError(path + ": " + why); }
+[[noreturn]] void fail(const std::string& path, const std::string& why) { throw ParameterError::at(path, why); }
 
 // Version 0 (the pre-release format written before 2026-12):
 //   {"version": 0, "pipeline": [{"name": "gaussian", "parameters": {"sd": 1.5}, "enabled": true}],

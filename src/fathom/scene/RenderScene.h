@@ -12,6 +12,7 @@
 #include <optional>
 #include <vector>
 
+#include "fathom/document/TransferFunction.h"
 #include "fathom/pipeline/Session.h"
 #include "fathom/render/RenderSettings.h"
 #include "fathom/render/VolumeRenderer.h"
@@ -28,7 +29,8 @@ struct RenderScene {
   std::vector<RenderChannel> previewChannels() const;
 };
 
-// Throws ParameterError naming the JSON path for bad coloring/render sections.
+// Throws ParameterError naming the JSON path for bad coloring/render sections and for channels
+// the volume does not have.
 RenderScene makeRenderScene(std::shared_ptr<const Volume> volume, const TransferFunction& transferFunction,
                             const SessionOptions& options);
 

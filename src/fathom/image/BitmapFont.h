@@ -4,7 +4,7 @@
 #include <cstdint>
 #include <string_view>
 
-#include "fathom/render/Image.h"
+#include "fathom/image/Image.h"
 
 namespace fathom {
 

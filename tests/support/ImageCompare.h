@@ -2,7 +2,7 @@
 // How different two images are: the largest per-channel difference, the mean absolute difference,
 // and a structural similarity (SSIM on luminance over 8x8 windows, 1 = identical, below ~0.9 =
 // visibly different structure). Image tests and baselines use it.
-#include "fathom/render/Image.h"
+#include "fathom/image/Image.h"
 
 namespace fathom {
 

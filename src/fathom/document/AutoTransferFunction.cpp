@@ -1,4 +1,4 @@
-#include "fathom/analysis/AutoTransferFunction.h"
+#include "fathom/document/AutoTransferFunction.h"
 
 #include <nlohmann/json.hpp>
 
@@ -9,7 +9,7 @@
 
 #include "fathom/analysis/Smoothing.h"
 #include "fathom/core/Error.h"
-#include "fathom/render/RenderSettingsJson.h"
+#include "fathom/render/RenderSettings.h"
 
 namespace fathom {
 
@@ -129,8 +129,8 @@ nlohmann::json toDocument(const AutoTransferFunction& transferFunction, const st
   return {{"fathom", 1},
           {"description", description},
           {"steps", nlohmann::json::array({{{"op", "intensity_map"}, {"points", points}}})},
-          {"coloring", toJson(transferFunction.coloring)},
-          {"render", toJson(transferFunction.render)}};
+          {"coloring", coloringSettingsTable().write(transferFunction.coloring)},
+          {"render", renderSettingsTable().write(transferFunction.render)}};
 }
 
 }  // namespace fathom

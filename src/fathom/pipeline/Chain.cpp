@@ -1,12 +1,53 @@
-// The command line's compact step syntax: NAME[:key=value,...].
+// The chain's steps: their checks, their JSON values, and the command line's compact step syntax
+// NAME[:key=value,...].
+#include "fathom/pipeline/Chain.h"
+
+#include <nlohmann/json.hpp>
+
 #include <cmath>
 #include <sstream>
 
 #include "fathom/core/Error.h"
 #include "fathom/ops/OperationRegistry.h"
-#include "fathom/pipeline/TransferFunction.h"
 
 namespace fathom {
+
+const std::vector<TransferStep>& Chain::stepsFor(int channel) const {
+  for (const auto& own : channels)
+    if (own.channel == channel) return own.steps;
+  return steps;
+}
+
+std::vector<TransferStep>& Chain::mutableStepsFor(int channel) {
+  for (auto& own : channels)
+    if (own.channel == channel) return own.steps;
+  return steps;
+}
+
+void validateStep(const TransferStep& step, const std::string& jsonPath) {
+  const OperationInfo& info = operationOrThrow(step.op, jsonPath + "/op");
+  // One parameter at a time first, so the message carries that parameter's own path.
+  for (const auto& [name, value] : step.params) {
+    const ParamSpec* spec = findParameter(info, name);
+    if (!spec)
+      throw ParameterError::at(jsonPath + "/" + name, "unknown parameter of '" + step.op + "' (" + knownParameters(info) + ")");
+    validateParameters({*spec}, {{name, value}}, jsonPath + "/" + name);
+  }
+  // Then together: required parameters that are missing.
+  validateParameters(info.params, step.params, jsonPath + " (" + step.op + ")");
+}
+
+nlohmann::json toJson(const ParamValue& value) {
+  if (const auto* number = std::get_if<double>(&value)) {
+    if (std::floor(*number) == *number && std::abs(*number) < 9.0e15) return int64_t(*number);
+    return *number;
+  }
+  if (const auto* flag = std::get_if<bool>(&value)) return *flag;
+  if (const auto* name = std::get_if<std::string>(&value)) return *name;
+  nlohmann::json points = nlohmann::json::array();
+  for (const auto& point : std::get<ControlPoints>(value)) points.push_back({point[0], point[1]});
+  return points;
+}
 
 namespace {
 
@@ -99,12 +140,7 @@ TransferStep parseStepArgument(std::string_view argument) {
   TransferStep step;
   step.op = trim(argument.substr(0, colon));
   if (step.op.empty()) throw ParameterError(whole + ": missing the operation name (e.g. gaussian:sigma=1.5)");
-  const OperationInfo* info = findOperation(step.op);
-  if (!info) {
-    std::string names;
-    for (const auto* candidate : allOperations()) names += (names.empty() ? "" : ", ") + candidate->name;
-    throw ParameterError(whole + ": unknown operation '" + step.op + "' (known: " + names + ")");
-  }
+  const OperationInfo* info = &operationOrThrow(step.op, whole);
   if (colon != std::string_view::npos) {
     for (const std::string& assignment : splitAssignments(argument.substr(colon + 1), whole)) {
       if (assignment.empty()) continue;

@@ -1,4 +1,4 @@
-#include "fathom/render/ColorName.h"
+#include "fathom/settings/ColorName.h"
 
 #include <charconv>
 #include <cstdlib>
@@ -24,8 +24,8 @@ constexpr NamedColor kNamed[] = {
 
 std::array<double, 4> parseColor(std::string_view text, std::string_view what) {
   auto fail = [&] {
-    return ParameterError(std::string(what) + ": '" + std::string(text) +
-                          "' is not a color (black, white, transparent, #rrggbb, #rrggbbaa, or r,g,b[,a] in 0..1)");
+    return ParameterError::at(std::string(what), "'" + std::string(text) +
+                              "' is not a color (black, white, transparent, #rrggbb, #rrggbbaa, or r,g,b[,a] in 0..1)");
   };
   for (const NamedColor& named : kNamed)
     if (text == named.name) return named.rgba;

@@ -1,4 +1,4 @@
-#include "fathom/analysis/BitmapFont.h"
+#include "fathom/image/BitmapFont.h"
 
 #include <array>
 #include <cctype>

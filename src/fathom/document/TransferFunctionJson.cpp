@@ -7,9 +7,9 @@
 
 #include "fathom/core/Error.h"
 #include "fathom/io/OutputFile.h"
+#include "fathom/document/TransferFunction.h"
 #include "fathom/ops/OperationRegistry.h"
-#include "fathom/pipeline/TransferFunction.h"
-#include "fathom/render/RenderSettingsJson.h"
+#include "fathom/render/Colormap.h"
 
 namespace fathom {
 
@@ -27,10 +27,38 @@ std::vector<TransferStep>& TransferFunction::mutableStepsFor(int channel) {
   return steps;
 }
 
+Chain TransferFunction::chain() const {
+  Chain chain{steps, groups, {}};
+  for (const auto& settings : channels)
+    if (settings.steps) chain.channels.push_back({settings.channel, *settings.steps});
+  return chain;
+}
+
+RenderSettings TransferFunction::renderSettings() const {
+  return render.is_null() ? RenderSettings{} : renderSettingsTable().read(render, "/render");
+}
+
+ColoringSettings TransferFunction::coloringFor(int channel, int channelCount) const {
+  const ChannelSettings* own = nullptr;
+  for (const auto& settings : channels)
+    if (settings.channel == channel) own = &settings;
+  json section = coloring;
+  std::string path = "/coloring";
+  if (own && !own->coloring.is_null()) {
+    section = own->coloring;
+    path = "/channels/" + std::to_string(own - channels.data()) + "/coloring";
+  }
+  ColoringSettings result = section.is_null() ? ColoringSettings{} : coloringSettingsTable().read(section, path);
+  // Fiji's channel colors unless the document names a colormap.
+  if (section.is_null() || !section.contains("colormap")) result.colormap = defaultChannelColormap(channel, channelCount);
+  if (own && !own->enabled) result.visible = false;
+  return result;
+}
+
 namespace {
 
 [[noreturn]] void fail(const std::string& path, const std::string& why) {
-  throw ParameterError((path.empty() ? std::string("/") : path) + ": " + why);
+  throw ParameterError::at(path, why);
 }
 
 std::string typeName(const json& value) { return value.type_name(); }
@@ -42,26 +70,6 @@ void rejectUnknownKeys(const json& object, const std::set<std::string>& known, c
     for (const auto& name : known) names += (names.empty() ? "" : ", ") + name;
     fail(path + "/" + key, "unknown key (expected " + names + ")");
   }
-}
-
-const OperationInfo& operationOrFail(const std::string& name, const std::string& path) {
-  const OperationInfo* info = findOperation(name);
-  if (info) return *info;
-  std::string names;
-  for (const auto* candidate : allOperations()) names += (names.empty() ? "" : ", ") + candidate->name;
-  fail(path, "unknown operation '" + name + "' (known: " + names + ")");
-}
-
-const ParamSpec* specOf(const OperationInfo& info, const std::string& name) {
-  for (const auto& spec : info.params)
-    if (spec.name == name) return &spec;
-  return nullptr;
-}
-
-std::string knownParameters(const OperationInfo& info) {
-  std::string names;
-  for (const auto& spec : info.params) names += (names.empty() ? "" : ", ") + spec.name;
-  return names.empty() ? "this operation takes none" : "expected " + names;
 }
 
 // The JSON value of a parameter, read by the type its spec declares.
@@ -100,7 +108,7 @@ TransferStep readStep(const json& object, const std::string& path) {
   if (!opField->is_string()) fail(path + "/op", "must be an operation name, not " + typeName(*opField));
   TransferStep step;
   step.op = opField->get<std::string>();
-  const OperationInfo& info = operationOrFail(step.op, path + "/op");
+  const OperationInfo& info = operationOrThrow(step.op, path + "/op");
   for (const auto& [key, value] : object.items()) {
     if (key == "op") continue;
     if (key == "enabled") {
@@ -108,7 +116,7 @@ TransferStep readStep(const json& object, const std::string& path) {
       step.enabled = value.get<bool>();
       continue;
     }
-    const ParamSpec* spec = specOf(info, key);
+    const ParamSpec* spec = findParameter(info, key);
     if (!spec) fail(path + "/" + key, "unknown parameter of '" + step.op + "' (" + knownParameters(info) + ")");
     step.params[key] = readParamValue(*spec, value, path + "/" + key);
   }
@@ -157,13 +165,13 @@ std::vector<std::vector<int>> readGroups(const json& array, size_t stepCount, co
 // bad values, with the JSON path); the document keeps them as given.
 json readColoring(const json& value, const std::string& path) {
   if (!value.is_object()) fail(path, "must be an object, not " + typeName(value));
-  readColoringSettings(value, path);
+  coloringSettingsTable().read(value, path);
   return value;
 }
 
 json readRender(const json& value, const std::string& path) {
   if (!value.is_object()) fail(path, "must be an object, not " + typeName(value));
-  readRenderSettings(value, path);
+  renderSettingsTable().read(value, path);
   return value;
 }
 
@@ -187,18 +195,6 @@ ChannelSettings readChannel(const json& object, const std::string& path) {
 }
 
 }  // namespace
-
-void validateStep(const TransferStep& step, const std::string& jsonPath) {
-  const OperationInfo& info = operationOrFail(step.op, jsonPath + "/op");
-  // One parameter at a time first, so the message carries that parameter's own path.
-  for (const auto& [name, value] : step.params) {
-    const ParamSpec* spec = specOf(info, name);
-    if (!spec) fail(jsonPath + "/" + name, "unknown parameter of '" + step.op + "' (" + knownParameters(info) + ")");
-    validateParameters({*spec}, {{name, value}}, jsonPath + "/" + name);
-  }
-  // Then together: required parameters that are missing.
-  validateParameters(info.params, step.params, jsonPath + " (" + step.op + ")");
-}
 
 TransferFunction parseTransferFunction(const json& original, const std::string& source) {
   try {
@@ -226,7 +222,7 @@ TransferFunction parseTransferFunction(const json& original, const std::string& 
     return tf;
   } catch (const ParameterError& error) {
     if (source.empty()) throw;
-    throw ParameterError(source + ": " + error.what());
+    throw error.prefixed(source);
   }
 }
 
@@ -240,19 +236,6 @@ TransferFunction readTransferFunction(const std::filesystem::path& path) {
     throw InputError(path.string() + ": not valid JSON: " + error.what());
   }
   return parseTransferFunction(document, path.string());
-}
-
-json toJson(const ParamValue& value) {
-  if (const auto* number = std::get_if<double>(&value)) {
-    // Whole numbers print as integers so documents stay readable ("size": 3, not 3.0).
-    if (std::floor(*number) == *number && std::abs(*number) < 9.0e15) return int64_t(*number);
-    return *number;
-  }
-  if (const auto* flag = std::get_if<bool>(&value)) return *flag;
-  if (const auto* name = std::get_if<std::string>(&value)) return *name;
-  json points = json::array();
-  for (const auto& point : std::get<ControlPoints>(value)) points.push_back({point[0], point[1]});
-  return points;
 }
 
 namespace {

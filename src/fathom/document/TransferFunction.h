@@ -1,13 +1,12 @@
 #pragma once
-// The transfer-function document: the ordered image-processing steps, optional groups for hybrid
-// evaluation, the coloring step and the render settings (docs/transfer-function-format.md,
-// schema/transfer-function.schema.json). This is plain data; the engine (Session) evaluates it.
+// The transfer-function document: the chain of image-processing steps (pipeline/Chain.h), the
+// coloring step and the render settings (render/RenderSettings.h), and per-channel settings
+// (docs/transfer-function-format.md, schema/transfer-function.schema.json). This layer sits above
+// the pipeline and the renderer: it reads and writes documents and hands each its part.
 //
-// The coloring and render sections belong to the render module: the parser checks them with
-// readColoringSettings / readRenderSettings (render/RenderSettingsJson.h) and keeps them as the
-// JSON objects given (null when absent); consumers read them with the same functions and write
-// them with toJson(ColoringSettings) / toJson(RenderSettings). So this module never decides
-// their fields.
+// The coloring and render sections are kept as the JSON objects given (checked by their setting
+// tables; null when absent), so a document written back holds what its author wrote, not every
+// default; coloringFor() and renderSettings() give them as values.
 #include <nlohmann/json.hpp>
 
 #include <filesystem>
@@ -16,16 +15,10 @@
 #include <string_view>
 #include <vector>
 
-#include "fathom/ops/Parameter.h"
+#include "fathom/pipeline/Chain.h"
+#include "fathom/render/RenderSettings.h"
 
 namespace fathom {
-
-struct TransferStep {
-  std::string op;     // operation name from the registry ("median", "gaussian", ...)
-  ParamMap params;    // only the parameters given; defaults are filled when the step is built
-  bool enabled = true;  // a disabled step is skipped (and does not change cache keys)
-  friend bool operator==(const TransferStep&, const TransferStep&) = default;
-};
 
 // Per-channel settings of a multi-channel volume; `steps` absent means "the document's steps".
 struct ChannelSettings {
@@ -50,6 +43,14 @@ struct TransferFunction {
   // The steps that apply to `channel` (its own list when it has one, otherwise `steps`).
   const std::vector<TransferStep>& stepsFor(int channel) const;
   std::vector<TransferStep>& mutableStepsFor(int channel);
+  // What the engine evaluates.
+  Chain chain() const;
+  // The render section as settings (the defaults where it is absent).
+  RenderSettings renderSettings() const;
+  // The coloring of `channel` of a volume with `channelCount` channels: the channel's own, else
+  // the document's; Fiji's channel colors where it names no colormap; not visible when the
+  // channel is disabled.
+  ColoringSettings coloringFor(int channel, int channelCount) const;
   friend bool operator==(const TransferFunction&, const TransferFunction&) = default;
 };
 
@@ -68,21 +69,5 @@ void writeTransferFunction(const TransferFunction& transferFunction, const std::
 // Brings an older document to the current version (a no-op for current ones); throws
 // ParameterError for versions newer than this build knows.
 nlohmann::json migrateTransferFunction(nlohmann::json document);
-
-// Checks one step against its operation's ParamSpecs without building it; errors are prefixed
-// with `jsonPath` ("/steps/2") and name the parameter ("/steps/2/sigma: ...").
-void validateStep(const TransferStep& step, const std::string& jsonPath);
-
-// The command line's --step: "gaussian:sigma=1.5,physical=true", "median" or
-// "intensity_map:points=[[0,0],[100,1]]" (also "points=0:0;100:1"). Values are read by the
-// parameter's declared type (numbers, booleans, choice names, control points). Throws
-// ParameterError naming the argument and the parameter.
-TransferStep parseStepArgument(std::string_view argument);
-
-// The inverse of parseStepArgument, for messages and --stats ("gaussian:sigma=1.5").
-std::string formatStep(const TransferStep& step);
-
-// JSON form of one parameter value (numbers, booleans, names, [[in, out], ...]).
-nlohmann::json toJson(const ParamValue& value);
 
 }  // namespace fathom

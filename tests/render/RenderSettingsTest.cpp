@@ -5,7 +5,7 @@
 #include <functional>
 
 #include "fathom/core/Error.h"
-#include "fathom/render/RenderSettingsJson.h"
+#include "fathom/render/RenderSettings.h"
 
 namespace fathom {
 namespace {
@@ -21,30 +21,30 @@ std::string errorOf(const std::function<void()>& action) {
   return "";
 }
 
-TEST(RenderSettingsJson, RejectsUnknownKeysWithTheirPath) {
-  EXPECT_EQ(errorOf([] { readColoringSettings(json{{"colormap", "viridis"}, {"shinyness", 3}}, "/coloring"); })
+TEST(RenderSettings, RejectsUnknownKeysWithTheirPath) {
+  EXPECT_EQ(errorOf([] { coloringSettingsTable().read(json{{"colormap", "viridis"}, {"shinyness", 3}}, "/coloring"); })
                 .rfind("/coloring/shinyness: unknown key", 0),
             0u);
-  EXPECT_EQ(errorOf([] { readRenderSettings(json{{"view", {{"azimut", 3}}}}, "/render"); }).rfind("/render/view/azimut:", 0),
+  EXPECT_EQ(errorOf([] { renderSettingsTable().read(json{{"view", {{"azimut", 3}}}}, "/render"); }).rfind("/render/view/azimut:", 0),
             0u);
 }
 
-TEST(RenderSettingsJson, RejectsBadValuesWithTheirPath) {
-  EXPECT_EQ(errorOf([] { readColoringSettings(json{{"shininess", 0}}, "/coloring"); }), "/coloring/shininess: must be > 0");
-  EXPECT_EQ(errorOf([] { readColoringSettings(json{{"colormap", "nope"}}, "/coloring"); }).rfind("/coloring/colormap:", 0), 0u);
-  EXPECT_EQ(errorOf([] { readColoringSettings(json{{"range", {5, 1}}}, "/coloring"); }), "/coloring/range: needs low < high");
-  EXPECT_EQ(errorOf([] { readColoringSettings(json{{"opacity_points", {{0, 0}, {1, 2}}}}, "/c"); }),
+TEST(RenderSettings, RejectsBadValuesWithTheirPath) {
+  EXPECT_EQ(errorOf([] { coloringSettingsTable().read(json{{"shininess", 0}}, "/coloring"); }), "/coloring/shininess: must be > 0");
+  EXPECT_EQ(errorOf([] { coloringSettingsTable().read(json{{"colormap", "nope"}}, "/coloring"); }).rfind("/coloring/colormap:", 0), 0u);
+  EXPECT_EQ(errorOf([] { coloringSettingsTable().read(json{{"range", {5, 1}}}, "/coloring"); }), "/coloring/range: needs low < high");
+  EXPECT_EQ(errorOf([] { coloringSettingsTable().read(json{{"opacity_points", {{0, 0}, {1, 2}}}}, "/c"); }),
             "/c/opacity_points/1/1: must be between 0 and 1");
-  EXPECT_EQ(errorOf([] { readRenderSettings(json{{"mode", "volume"}}, "/render"); }).rfind("/render/mode: unknown mode", 0), 0u);
-  EXPECT_EQ(errorOf([] { readRenderSettings(json{{"sample_distance", -1}}, "/render"); }),
+  EXPECT_EQ(errorOf([] { renderSettingsTable().read(json{{"mode", "volume"}}, "/render"); }).rfind("/render/mode: unknown mode", 0), 0u);
+  EXPECT_EQ(errorOf([] { renderSettingsTable().read(json{{"sample_distance", -1}}, "/render"); }),
             "/render/sample_distance: must be > 0");
-  EXPECT_EQ(errorOf([] { readRenderSettings(json{{"view", {{"width", 2.5}}}}, "/render"); }),
+  EXPECT_EQ(errorOf([] { renderSettingsTable().read(json{{"view", {{"width", 2.5}}}}, "/render"); }),
             "/render/view/width: must be an integer from 1 to 16384");
-  EXPECT_EQ(errorOf([] { readRenderSettings(json{{"background", "mauve"}}, "/render"); }).rfind("/render/background:", 0), 0u);
-  EXPECT_EQ(errorOf([] { readRenderSettings(json::array(), "/render"); }), "/render: must be an object");
+  EXPECT_EQ(errorOf([] { renderSettingsTable().read(json{{"background", "mauve"}}, "/render"); }).rfind("/render/background:", 0), 0u);
+  EXPECT_EQ(errorOf([] { renderSettingsTable().read(json::array(), "/render"); }), "/render: must be an object");
 }
 
-TEST(RenderSettingsJson, ReadsWhatItWrites) {
+TEST(RenderSettings, ReadsWhatItWrites) {
   ColoringSettings coloring;
   coloring.colormap = "magma";
   coloring.range = std::array<double, 2>{10, 90};
@@ -52,7 +52,7 @@ TEST(RenderSettingsJson, ReadsWhatItWrites) {
   coloring.layers = {ColorLayer{1, 2, 3, {0.5, 0.25, 1}, 0.75}};
   coloring.shading = false;
   coloring.shininess = 12;
-  ColoringSettings back = readColoringSettings(toJson(coloring), "/coloring");
+  ColoringSettings back = coloringSettingsTable().read(coloringSettingsTable().write(coloring), "/coloring");
   EXPECT_EQ(back.colormap, "magma");
   EXPECT_EQ(back.range, coloring.range);
   EXPECT_EQ(back.opacityPoints, coloring.opacityPoints);
@@ -70,7 +70,7 @@ TEST(RenderSettingsJson, ReadsWhatItWrites) {
   settings.background = {1, 1, 1, 1};
   settings.crop = std::array<double, 6>{0, 1, 0, 2, 0, 3};
   settings.clipPlanes = {{1, 0, 0, -5}};
-  RenderSettings again = readRenderSettings(toJson(settings), "/render");
+  RenderSettings again = renderSettingsTable().read(renderSettingsTable().write(settings), "/render");
   EXPECT_EQ(again.mode, "iso");
   EXPECT_EQ(again.isoValues, settings.isoValues);
   EXPECT_EQ(again.view.azimuth, 75);
@@ -79,7 +79,7 @@ TEST(RenderSettingsJson, ReadsWhatItWrites) {
   EXPECT_EQ(again.background, settings.background);
   EXPECT_EQ(again.crop, settings.crop);
   EXPECT_EQ(again.clipPlanes, settings.clipPlanes);
-  EXPECT_EQ(readRenderSettings(json{{"background", "#ff8000"}}, "/r").background[1], 128.0 / 255);
+  EXPECT_EQ(renderSettingsTable().read(json{{"background", "#ff8000"}}, "/r").background[1], 128.0 / 255);
 }
 
 }  // namespace

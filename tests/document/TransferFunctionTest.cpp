@@ -8,7 +8,7 @@
 #include "TestData.h"
 #include "fathom/core/Error.h"
 #include "fathom/ops/OperationRegistry.h"
-#include "fathom/pipeline/TransferFunction.h"
+#include "fathom/document/TransferFunction.h"
 
 namespace fathom {
 namespace {

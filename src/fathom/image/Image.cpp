@@ -1,4 +1,4 @@
-#include "fathom/render/Image.h"
+#include "fathom/image/Image.h"
 
 #include <png.h>
 #include <jpeglib.h>

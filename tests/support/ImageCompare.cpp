@@ -1,4 +1,4 @@
-#include "fathom/render/ImageCompare.h"
+#include "ImageCompare.h"
 
 #include <algorithm>
 #include <cstdlib>
