@@ -7,52 +7,18 @@
 #include <sstream>
 
 #include "commands/Commands.h"
+#include "fathom/document/DocumentSchema.h"
 #include "fathom/ops/OperationRegistry.h"
+#include "fathom/pipeline/Chain.h"
 
 namespace fathom::app {
 
 namespace {
-nlohmann::json toJson(const ParamValue& value) {
-  if (const double* number = std::get_if<double>(&value)) {
-    if (std::floor(*number) == *number && std::abs(*number) < 1e15) return int64_t(*number);
-    return *number;
-  }
-  if (const bool* flag = std::get_if<bool>(&value)) return *flag;
-  if (const std::string* text = std::get_if<std::string>(&value)) return *text;
-  nlohmann::json points = nlohmann::json::array();
-  for (const auto& point : std::get<ControlPoints>(value)) points.push_back({point[0], point[1]});
-  return points;
-}
-
 std::string defaultText(const ParamSpec& spec) {
   if (spec.required) return "required";
   std::string text = toJson(spec.defaultValue).dump();
   if (text.size() > 2 && text.front() == '"') text = text.substr(1, text.size() - 2);
   return spec.optional ? "optional" : "default " + text;
-}
-
-nlohmann::json catalogJson() {
-  nlohmann::json operations = nlohmann::json::array();
-  for (const OperationInfo* info : allOperations()) {
-    nlohmann::json params = nlohmann::json::array();
-    for (const ParamSpec& spec : info->params) {
-      nlohmann::json param{{"name", spec.name}, {"type", std::string(toString(spec.type))},
-                           {"required", spec.required}, {"optional", spec.optional},
-                           {"range", describeRange(spec)}, {"unit", spec.unit}, {"help", spec.help}};
-      if (!spec.required) param["default"] = toJson(spec.defaultValue);
-      if (spec.type == ParamType::Number || spec.type == ParamType::Integer) {
-        if (std::isfinite(spec.minimum)) param["minimum"] = spec.minimum;
-        if (std::isfinite(spec.maximum)) param["maximum"] = spec.maximum;
-        param["minimum_exclusive"] = spec.minimumExclusive;
-        if (spec.oddOnly) param["odd"] = true;
-      }
-      if (spec.type == ParamType::Choice) param["choices"] = spec.choices;
-      params.push_back(param);
-    }
-    operations.push_back({{"name", info->name}, {"kind", std::string(toString(info->kind))},
-                          {"help", info->help}, {"params", params}});
-  }
-  return {{"fathom", 1}, {"operations", operations}};
 }
 
 void printText(std::ostream& out) {
@@ -93,7 +59,7 @@ void addOpsCommand(CLI::App& app, Action& action) {
   command->add_flag("--markdown", args->markdown, "print the catalog as a Markdown reference")->excludes(json);
   command->callback([&action, args] {
     action = [args] {
-      if (args->json) std::cout << catalogJson().dump(2) << "\n";
+      if (args->json) std::cout << operationsCatalog().dump(2) << "\n";
       else if (args->markdown) printMarkdown(std::cout);
       else printText(std::cout);
       return 0;

@@ -21,7 +21,7 @@ class SettingFlags {
     for (auto& flag : table.flags()) {
       if (!only.empty() && !only.count(flag.name)) continue;
       Given& given = flags_.emplace_back(Given{std::move(flag), {}, false});
-      if (given.flag.takesValue) command.add_option("--" + given.flag.name, given.texts, given.flag.help);
+      if (given.flag.takesValue) command.add_option("--" + given.flag.name, given.texts, given.flag.help)->type_name("VALUE");
       else command.add_flag("--" + given.flag.name, given.set, given.flag.help);
     }
   }

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands/Commands.h"
+#include "fathom/document/DocumentSchema.h"
 #include "fathom/render/RenderMode.h"
 #include "fathom/render/RenderSettings.h"
 
@@ -23,22 +24,23 @@ std::vector<Section> sections() {
 std::string flagText(const SettingSpec& spec) {
   std::string text;
   if (!spec.flag.empty()) text = "`--" + spec.flag + "`";
+  if (spec.type == SettingType::Boolean && !text.empty()) text += " " + spec.words[0] + "\\|" + spec.words[1];
   if (!spec.switchFlag.empty()) text += (text.empty() ? "" : ", ") + std::string("`--") + spec.switchFlag + "`";
+  if (!spec.groupFlag.empty()) text += (text.empty() ? "" : ", ") + std::string("`--") + spec.groupFlag + "`";
   return text;
 }
 
 std::string defaultText(const SettingSpec& spec) {
   if (spec.defaultValue.is_null()) return spec.optional ? "optional" : "absent";
-  std::string text = spec.defaultValue.dump();
-  if (text.size() > 2 && text.front() == '"') text = text.substr(1, text.size() - 2);
-  return text;
+  return formatSettingValue(spec, spec.defaultValue);
 }
 
 void markdownRows(std::ostream& out, const std::string& prefix, const std::vector<SettingSpec>& specs) {
   for (const SettingSpec& spec : specs) {
     bool object = spec.type == SettingType::Object || spec.type == SettingType::Objects;
     out << "| `" << prefix << spec.key << "` | " << flagText(spec) << " | " << toString(spec.type) << " | "
-        << (object ? "" : describeRange(spec)) << " | " << (object ? "" : defaultText(spec)) << " | " << spec.help << " |\n";
+        << (object ? "" : describeRange(spec)) << " | " << spec.unit << " | " << (object ? "" : defaultText(spec)) << " | "
+        << spec.help << " |\n";
     if (object) markdownRows(out, prefix + spec.key + (spec.type == SettingType::Objects ? "[]." : "."), spec.fields);
   }
 }
@@ -48,7 +50,7 @@ void printMarkdown(std::ostream& out) {
   out << "\n### Render modes\n\n| mode | what a pixel shows |\n|---|---|\n";
   for (const RenderModeInfo& info : renderModes()) out << "| `" << info.name << "` | " << info.help << " |\n";
   for (const Section& section : sections()) {
-    out << "\n### `" << section.name << "`\n\n| key | flag | type | allowed | default | help |\n|---|---|---|---|---|---|\n";
+    out << "\n### `" << section.name << "`\n\n| key | flag | type | allowed | unit | default | help |\n|---|---|---|---|---|---|---|\n";
     markdownRows(out, "", section.specs);
   }
 }
@@ -58,26 +60,21 @@ void printText(std::ostream& out, const std::string& indent, const std::vector<S
     out << indent << spec.key;
     if (!spec.flag.empty()) out << " (--" << spec.flag << ")";
     if (!spec.switchFlag.empty()) out << " (--" << spec.switchFlag << ")";
-    out << ": " << describeRange(spec) << ", default " << defaultText(spec) << "\n" << indent << "    " << spec.help << "\n";
+    out << ": " << describeRange(spec) << (spec.unit.empty() ? "" : " " + spec.unit) << ", default " << defaultText(spec) << "\n" << indent << "    " << spec.help << "\n";
     printText(out, indent + "    ", spec.fields);
   }
-}
-
-nlohmann::json catalogJson() {
-  nlohmann::json out{{"fathom", 1}, {"modes", nlohmann::json::array()}};
-  for (const RenderModeInfo& info : renderModes())
-    out["modes"].push_back({{"name", std::string(info.name)}, {"help", std::string(info.help)}});
-  for (const Section& section : sections()) {
-    nlohmann::json list = nlohmann::json::array();
-    for (const SettingSpec& spec : section.specs) list.push_back(describeSetting(spec));
-    out[section.name] = list;
-  }
-  return out;
 }
 
 }  // namespace
 
 void addSettingsCommand(CLI::App& app, Action& action) {
+  CLI::App* schema = app.add_subcommand("schema", "print the JSON Schema of transfer-function documents");
+  schema->callback([&action] {
+    action = [] {
+      std::cout << transferFunctionSchema().dump(2) << "\n";
+      return 0;
+    };
+  });
   CLI::App* command = app.add_subcommand("settings", "list the coloring and render settings, their flags and ranges");
   struct Args {
     bool json = false, markdown = false;
@@ -87,7 +84,7 @@ void addSettingsCommand(CLI::App& app, Action& action) {
   command->add_flag("--markdown", args->markdown, "print the settings as a Markdown reference")->excludes(json);
   command->callback([&action, args] {
     action = [args] {
-      if (args->json) std::cout << catalogJson().dump(2) << "\n";
+      if (args->json) std::cout << settingsCatalog().dump(2) << "\n";
       else if (args->markdown) printMarkdown(std::cout);
       else
         for (const Section& section : sections()) {

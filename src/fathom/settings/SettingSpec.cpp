@@ -125,12 +125,11 @@ json numbersFromText(std::string_view text, const std::string& path) {
 }  // namespace
 
 std::string describeRange(const SettingSpec& spec) {
-  std::string unit = spec.unit.empty() ? "" : " " + spec.unit;
   std::string numbers = bounded(spec) ? " in " + interval(spec) : "";
   std::string text;
   switch (spec.type) {
-    case SettingType::Number: text = bounded(spec) ? interval(spec) + unit : "any number" + unit; break;
-    case SettingType::Integer: text = "integer in " + interval(spec) + unit; break;
+    case SettingType::Number: text = bounded(spec) ? interval(spec) : "any number"; break;
+    case SettingType::Integer: text = "integer in " + interval(spec); break;
     case SettingType::Boolean: text = "true or false"; break;
     case SettingType::Choice: {
       text = "one of ";
@@ -138,10 +137,8 @@ std::string describeRange(const SettingSpec& spec) {
       break;
     }
     case SettingType::Color: text = "a color: name, #rrggbb or [r, g, b" + std::string(spec.count == 3 ? "" : "(, a)") + "]"; break;
-    case SettingType::Numbers:
-      text = (spec.count ? std::to_string(spec.count) + " numbers" : "numbers") + numbers + unit;
-      break;
-    case SettingType::NumberLists: text = "lists of " + std::to_string(spec.count) + " numbers" + numbers + unit; break;
+    case SettingType::Numbers: text = (spec.count ? std::to_string(spec.count) + " numbers" : "numbers") + numbers; break;
+    case SettingType::NumberLists: text = "lists of " + std::to_string(spec.count) + " numbers" + numbers; break;
     case SettingType::Object: text = "an object"; break;
     case SettingType::Objects: text = "a list of objects"; break;
   }
@@ -214,11 +211,24 @@ json parseSettingText(const SettingSpec& spec, std::string_view text, const std:
   return checkSettingValue(spec, value, path);
 }
 
+std::string formatSettingValue(const SettingSpec& spec, const json& value, bool words) {
+  if (value.is_boolean()) return words ? spec.words[value.get<bool>() ? 1 : 0] : (value.get<bool>() ? "true" : "false");
+  if (value.is_number()) return formatNumber(value.get<double>());
+  if (value.is_string()) return value.get<std::string>();
+  if (value.is_array()) {
+    std::string text = "[";
+    for (size_t index = 0; index < value.size(); ++index) text += (index ? ", " : "") + formatSettingValue(spec, value[index]);
+    return text + "]";
+  }
+  return value.dump();
+}
+
 json describeSetting(const SettingSpec& spec) {
   json out{{"key", spec.key}, {"type", std::string(toString(spec.type))}, {"range", describeRange(spec)},
            {"unit", spec.unit}, {"help", spec.help}, {"optional", spec.optional}};
   if (!spec.flag.empty()) out["flag"] = "--" + spec.flag;
   if (!spec.switchFlag.empty()) out["switch"] = "--" + spec.switchFlag;
+  if (!spec.groupFlag.empty()) out["group_flag"] = "--" + spec.groupFlag;
   if (!spec.defaultValue.is_null()) out["default"] = spec.defaultValue;
   if (std::isfinite(spec.minimum)) out["minimum"] = spec.minimum;
   if (std::isfinite(spec.maximum)) out["maximum"] = spec.maximum;

@@ -41,6 +41,9 @@ struct SettingSpec {
   // Boolean: a flag without value that sets `switchValue` ("index-axes" sets orientation false).
   std::string switchFlag;
   bool switchValue = false;
+  // Set by the table: the flag that sets this setting together with others ("size" for width and
+  // height), for docs and descriptions.
+  std::string groupFlag;
   bool optional = false;  // absent unless given (the default then says what absence means)
   std::string unit;       // "degrees", "voxels", "intensity", "" for dimensionless
   std::string help;       // one line
@@ -50,7 +53,8 @@ struct SettingSpec {
   nlohmann::json defaultValue;             // filled by the table from the struct's own defaults
 };
 
-// "[0, 1]", "(0, 180) degrees", "one of dvr, mip", "3 numbers in [0, 1]", for help texts and docs.
+// "[0, 1]", "(0, 180)", "one of dvr, mip", "3 numbers in [0, 1]", for help texts and docs (the
+// unit is the spec's own).
 std::string describeRange(const SettingSpec& spec);
 
 // Checks `value` against `spec` (type, range, count, choices; not Object/Objects fields, which
@@ -62,6 +66,10 @@ nlohmann::json checkSettingValue(const SettingSpec& spec, const nlohmann::json& 
 // lists, boolean words, names and colors as strings; then checked as above. Throws ParameterError
 // at `path` (the flag, "--fov").
 nlohmann::json parseSettingText(const SettingSpec& spec, std::string_view text, const std::string& path);
+
+// A value as a person reads it: 30 rather than 30.0, lists as [0, 0], names without quotes;
+// booleans as the spec's words when `words` ("perspective").
+std::string formatSettingValue(const SettingSpec& spec, const nlohmann::json& value, bool words = false);
 
 // What the explorer and `fathom settings --json` show: key, flag, type, range, default, unit,
 // help, nested fields.

@@ -56,7 +56,12 @@ class SettingTable {
                         std::vector<FlagGroup> groups = {})
       : entries_(std::move(entries)), required_(std::move(required)), check_(std::move(check)), groups_(std::move(groups)) {
     const T defaults{};
-    for (Entry& entry : entries_) entry.spec.defaultValue = entry.write(defaults);
+    for (Entry& entry : entries_) {
+      entry.spec.defaultValue = entry.write(defaults);
+      for (const FlagGroup& group : groups_)
+        for (const std::string& key : group.keys)
+          if (key == entry.spec.key) entry.spec.groupFlag = group.flag;
+    }
   }
 
   const std::vector<Entry>& entries() const { return entries_; }
@@ -133,8 +138,10 @@ class SettingTable {
 
  private:
   static std::string flagHelp(const SettingSpec& spec) {
-    std::string text = spec.help + " (" + describeRange(spec);
-    if (!spec.defaultValue.is_null()) text += "; default " + spec.defaultValue.dump();
+    bool words = spec.type == SettingType::Boolean;
+    std::string text = spec.help + " (" + (words ? spec.words[0] + " or " + spec.words[1] : describeRange(spec)) +
+                       (spec.unit.empty() ? "" : ", " + spec.unit);
+    if (!spec.defaultValue.is_null()) text += "; default " + formatSettingValue(spec, spec.defaultValue, words);
     return text + ")";
   }
 
