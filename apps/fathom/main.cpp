@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   app::Action action;
   app::addInfoCommand(app, action);
   app::addOpsCommand(app, action);
+  app::addFormatsCommand(app, action);
   app::addApplyCommand(app, action);
   app::addRenderCommand(app, action);
   app::addSliceCommand(app, action);

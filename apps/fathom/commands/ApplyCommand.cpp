@@ -132,7 +132,7 @@ void addApplyCommand(CLI::App& app, Action& action) {
   auto args = std::make_shared<ApplyArgs>();
   CLI::App* command = app.add_subcommand("apply", "evaluate a chain of operations and write the float32 result");
   args->input.add(*command);
-  command->add_option("-o,--output", args->output, "output volume (format from the extension)")->required();
+  command->add_option("-o,--output", args->output, "output volume (format from the extension; `fathom formats` lists them)")->required();
   command->add_option("--step", args->steps, "a step NAME[:key=value,...], e.g. gaussian:sigma=1.5 (repeatable, in order)")
       ->expected(1)->take_all();
   command->add_option("--tf", args->transferFunction, "transfer-function document (its steps come before --step's)");

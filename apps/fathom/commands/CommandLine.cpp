@@ -6,7 +6,9 @@ namespace fathom::app {
 
 void InputOptions::add(CLI::App& command) {
   command.add_option("input", path, "volume file, DICOM folder, or TIFF slice folder/glob")->required();
-  command.add_option("--format", format, "force a reader: nrrd, metaimage, nifti, tiff, dicom, vtk, vti, slc, raw");
+  std::string formats;
+  for (const std::string& name : readableFormats()) formats += (formats.empty() ? "" : ", ") + name;
+  command.add_option("--format", format, "force a reader: " + formats + " (see `fathom formats`)");
   command.add_option("--dims", dims, "raw: dimensions X,Y,Z")->delimiter(',')->expected(3);
   command.add_option("--type", type, "raw: voxel type u8 i8 u16 i16 u32 i32 f32 f64");
   command.add_option("--spacing", spacing, "raw: voxel spacing a,b,c")->delimiter(',')->expected(3);

@@ -12,6 +12,7 @@ using Action = std::function<int()>;
 
 void addInfoCommand(CLI::App& app, Action& action);
 void addOpsCommand(CLI::App& app, Action& action);
+void addFormatsCommand(CLI::App& app, Action& action);
 void addApplyCommand(CLI::App& app, Action& action);
 void addRenderCommand(CLI::App& app, Action& action);
 void addSliceCommand(CLI::App& app, Action& action);

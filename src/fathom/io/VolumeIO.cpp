@@ -1,6 +1,6 @@
-// Dispatch: a folder or glob is a DICOM series or a TIFF slice stack; a file's reader is chosen by
+// Dispatch: a folder or glob is a series of one format's files; a file's reader is chosen by
 // extension and confirmed by magic bytes (a clear magic of another format wins, so a misnamed file
-// still reads).
+// still reads). Which formats exist and how each is recognized is FormatRegistry's.
 #include "fathom/io/VolumeIO.h"
 
 #include <fnmatch.h>
@@ -8,28 +8,21 @@
 #include <algorithm>
 
 #include "fathom/core/Error.h"
-#include "fathom/io/DicomReader.h"
 #include "fathom/io/FileBytes.h"
-#include "fathom/io/FormatDetection.h"
+#include "fathom/io/FormatRegistry.h"
 #include "fathom/io/HeaderText.h"
-#include "fathom/io/MetaImageReader.h"
-#include "fathom/io/NiftiReader.h"
-#include "fathom/io/NrrdReader.h"
 #include "fathom/io/OutputFile.h"
-#include "fathom/io/RawReader.h"
-#include "fathom/io/SlcReader.h"
-#include "fathom/io/TiffReader.h"
-#include "fathom/io/VtiReader.h"
-#include "fathom/io/VtkLegacyReader.h"
-#include "fathom/io/VolumeWriters.h"
 
 namespace fathom {
 namespace {
 
-const std::vector<std::string> kReadable{"nrrd", "metaimage", "nifti", "tiff", "dicom", "vtk", "vti", "slc", "raw"};
-const std::vector<std::string> kWritable{"nrrd", "metaimage", "nifti", "tiff"};
-
 bool hasWildcard(const std::string& text) { return text.find_first_of("*?[") != std::string::npos; }
+
+std::string joined(const std::vector<std::string>& names, const std::string& separator) {
+  std::string text;
+  for (const auto& name : names) text += (text.empty() ? "" : separator) + name;
+  return text;
+}
 
 std::vector<std::filesystem::path> sortedNaturally(std::vector<std::filesystem::path> files) {
   std::sort(files.begin(), files.end(), [](const auto& a, const auto& b) {
@@ -53,55 +46,50 @@ std::vector<std::filesystem::path> listFiles(const std::filesystem::path& folder
   return sortedNaturally(std::move(files));
 }
 
+// The first format (in the registry's order) with a series reader that claims one of the files:
+// by magic, or by extension where the format trusts its extensions.
+const FormatInfo* seriesFormat(const std::vector<std::filesystem::path>& files) {
+  std::vector<const FormatInfo*> byMagic, byName;
+  for (const auto& file : files) {
+    byMagic.push_back(formatFromMagic(readFilePrefix(file, kMagicBytes)));
+    byName.push_back(formatFromExtension(file));
+  }
+  for (const FormatInfo& format : allFormats()) {
+    if (!format.readSeries) continue;
+    for (size_t index = 0; index < files.size(); ++index)
+      if (byMagic[index] == &format || (format.trustExtension && byName[index] == &format)) return &format;
+  }
+  return nullptr;
+}
+
 Volume readMany(const std::vector<std::filesystem::path>& files, const std::string& name, const ReadOptions& options) {
   if (files.empty()) throw InputError(name + ": no files to read");
-  std::string format = options.format;
-  std::vector<std::filesystem::path> tiffs;
-  bool anyDicom = false;
-  for (const auto& file : files) {
-    std::string kind = formatFromMagic(readFilePrefix(file, 132));
-    if (kind == "tiff") tiffs.push_back(file);
-    if (kind == "dicom" || formatFromExtension(file) == "dicom") anyDicom = true;
-  }
-  if (format.empty()) format = anyDicom ? "dicom" : !tiffs.empty() ? "tiff" : "";
-  if (format == "tiff") {
-    if (tiffs.empty()) throw InputError(name + ": holds no TIFF files");
-    return readTiffSlices(tiffs, name);
-  }
-  if (format == "dicom") return readDicomSeries(files, name, options.series);
-  throw InputError(name + ": holds no TIFF slices or DICOM files fathom can read");
+  const FormatInfo* format = options.format.empty() ? seriesFormat(files) : findFormat(options.format);
+  if (format && format->readSeries) return format->readSeries(files, name, options);
+  std::vector<std::string> titles;
+  for (const FormatInfo& candidate : allFormats())
+    if (candidate.readSeries) titles.push_back(candidate.title);
+  throw InputError(name + ": holds no " + joined(titles, " or ") + " files fathom can read");
+}
+
+const FormatInfo& detectFormat(const std::filesystem::path& path) {
+  const std::string file = path.string();
+  fileSizeOf(path);  // a missing file is reported as such, not as an unknown format
+  const FormatInfo* byName = formatFromExtension(path);
+  if (const FormatInfo* byMagic = formatFromMagic(readFilePrefix(path, kMagicBytes))) return *byMagic;
+  if (!byName) throw UnsupportedError(file + ": unknown file format (extension and first bytes not recognized)");
+  if (!byName->trustExtension)
+    throw InputError(file + ": does not look like a " + byName->name + " file (its first bytes do not match)");
+  return *byName;
 }
 
 Volume readFile(const std::filesystem::path& path, const ReadOptions& options) {
-  const std::string file = path.string();
-  std::string format = options.format;
-  if (format.empty()) {
-    fileSizeOf(path);  // a missing file is reported as such, not as an unknown format
-    std::string byName = formatFromExtension(path);
-    std::string byMagic = formatFromMagic(readFilePrefix(path, 1024));
-    if (byMagic == "gzip") byMagic = byName == "nifti" ? "nifti" : "";
-    if (!byMagic.empty()) format = byMagic;
-    else if (byName == "raw") throw ParameterError(file + ": a raw file needs --dims X,Y,Z and --type");
-    else if (byName == "metaimage" || byName == "nrrd" || byName == "vtk" || byName == "dicom" || byName == "nifti")
-      format = byName;  // their readers report a precise error for a bad header
-    else if (!byName.empty())
-      throw InputError(file + ": does not look like a " + byName + " file (its first bytes do not match)");
-    else
-      throw UnsupportedError(file + ": unknown file format (extension and first bytes not recognized)");
-  }
-  if (format == "nrrd") return readNrrd(path);
-  if (format == "metaimage") return readMetaImage(path);
-  if (format == "nifti") return readNifti(path);
-  if (format == "tiff") return readTiff(path);
-  if (format == "raw") return readRaw(path, options);
-  if (format == "dicom") return readDicomSeries({path}, file, options.series);
-  if (format == "vtk") return readVtkLegacy(path);
-  if (format == "vti") return readVti(path);
-  if (format == "slc") return readSlc(path);
-  if (std::find(kReadable.begin(), kReadable.end(), format) != kReadable.end())
-    throw UnsupportedError(file + ": the " + format + " reader is not built yet");
-  throw ParameterError(file + ": unknown format '" + format + "' (expected one of nrrd, metaimage, nifti, tiff, " +
-                       "dicom, vtk, vti, slc, raw)");
+  if (options.format.empty()) return detectFormat(path).read(path, options);
+  const FormatInfo* format = findFormat(options.format);
+  if (!format)
+    throw ParameterError(path.string() + ": unknown format '" + options.format + "' (expected one of " +
+                         joined(readableFormats(), ", ") + ")");
+  return format->read(path, options);
 }
 
 }  // namespace
@@ -119,22 +107,31 @@ Volume readVolume(const std::filesystem::path& path, const ReadOptions& options)
 }
 
 void writeVolume(const Volume& volume, const std::filesystem::path& path, const WriteOptions& options) {
-  std::string format = options.format.empty() ? formatFromExtension(path) : options.format;
-  std::string name = toLower(path.filename().string());
-  if (format != "nrrd" && format != "metaimage" && format != "nifti" && format != "tiff")
-    throw ParameterError(path.string() + ": cannot choose a writer (use .nrrd, .mha, .mhd, .nii, .nii.gz, .tif; " +
-                         "formats: nrrd, metaimage, nifti, tiff)");
+  const FormatInfo* format = options.format.empty() ? formatFromExtension(path) : findFormat(options.format);
+  if (!format || !format->write) {
+    std::vector<std::string> extensions;
+    for (const FormatInfo& candidate : allFormats())
+      extensions.insert(extensions.end(), candidate.writeExtensions.begin(), candidate.writeExtensions.end());
+    throw ParameterError(path.string() + ": cannot choose a writer (use " + joined(extensions, ", ") +
+                         "; formats: " + joined(writableFormats(), ", ") + ")");
+  }
   if (volume.voxelCount() <= 0 || volume.channelCount() <= 0) throw ParameterError(path.string() + ": empty volume");
-  bool gzipName = name.size() > 3 && name.compare(name.size() - 3, 3, ".gz") == 0;
   writeAtomically(path, options.overwrite, [&](const std::filesystem::path& temporary) {
-    if (format == "nrrd") writeNrrd(volume, temporary, path, options.compress);
-    else if (format == "metaimage") writeMetaImage(volume, temporary, path, options.compress, options.overwrite);
-    else if (format == "nifti") writeNifti(volume, temporary, gzipName);
-    else writeTiffStack(volume, temporary, options.compress);
+    format->write(volume, temporary, path, options);
   });
 }
 
-std::vector<std::string> readableFormats() { return kReadable; }
-std::vector<std::string> writableFormats() { return kWritable; }
+std::vector<std::string> readableFormats() {
+  std::vector<std::string> names;
+  for (const FormatInfo& format : allFormats()) names.push_back(format.name);
+  return names;
+}
+
+std::vector<std::string> writableFormats() {
+  std::vector<std::string> names;
+  for (const FormatInfo& format : allFormats())
+    if (format.write) names.push_back(format.name);
+  return names;
+}
 
 }  // namespace fathom

@@ -1,7 +1,8 @@
 #pragma once
-// Reading and writing volumes. The format is chosen by extension and confirmed by magic bytes;
-// every reader throws InputError/UnsupportedError/IoError whose message names the file and the
-// problem, and checks sizes against the file and the available memory before allocating.
+// Reading and writing volumes. The format is chosen by extension and confirmed by magic bytes
+// (the formats are FormatRegistry.h's; `fathom formats` lists them); every reader throws
+// InputError/UnsupportedError/IoError whose message names the file and the problem, and checks
+// sizes against the file and the available memory before allocating.
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -12,8 +13,7 @@
 namespace fathom {
 
 struct ReadOptions {
-  // Forces a reader by name ("nrrd", "metaimage", "nifti", "tiff", "dicom", "vtk", "vti", "slc",
-  // "raw"); empty = detect.
+  // Forces a reader by its name in the format registry; empty = detect.
   std::string format;
   // Raw files: all of dims and type are required; the rest have defaults.
   std::optional<Index3> rawDims;
@@ -31,13 +31,13 @@ Volume readVolume(const std::filesystem::path& path, const ReadOptions& options 
 
 struct WriteOptions {
   bool overwrite = false;  // without it, an existing file is never replaced (IoError)
-  std::string format;      // "nrrd", "metaimage", "nifti", "tiff"; empty = from the extension
-  bool compress = true;    // gzip for NRRD/NIfTI(.nii.gz)/MetaImage(.zraw), deflate for TIFF
+  std::string format;      // a writable format's registry name; empty = from the extension
+  bool compress = true;    // each format's own compression (its registry entry says which)
 };
 
 void writeVolume(const Volume& volume, const std::filesystem::path& path, const WriteOptions& options = {});
 
-// Names of the formats each direction supports, for help texts.
+// Registry names of the formats each direction supports, for help texts.
 std::vector<std::string> readableFormats();
 std::vector<std::string> writableFormats();
 

@@ -1,0 +1,217 @@
+#include "fathom/io/FormatRegistry.h"
+
+#include <cstring>
+
+#include "fathom/core/Error.h"
+#include "fathom/io/DicomReader.h"
+#include "fathom/io/FileBytes.h"
+#include "fathom/io/HeaderText.h"
+#include "fathom/io/MetaImageReader.h"
+#include "fathom/io/NiftiReader.h"
+#include "fathom/io/NrrdReader.h"
+#include "fathom/io/RawReader.h"
+#include "fathom/io/SlcReader.h"
+#include "fathom/io/TiffReader.h"
+#include "fathom/io/VolumeWriters.h"
+#include "fathom/io/VtiReader.h"
+#include "fathom/io/VtkLegacyReader.h"
+
+namespace fathom {
+namespace {
+
+using Path = std::filesystem::path;
+using Bytes = std::span<const uint8_t>;
+
+std::string_view textOf(Bytes prefix) { return {reinterpret_cast<const char*>(prefix.data()), prefix.size()}; }
+bool startsWith(Bytes prefix, std::string_view magic) { return textOf(prefix).substr(0, magic.size()) == magic; }
+bool endsWith(std::string_view text, std::string_view suffix) {
+  return text.size() >= suffix.size() && text.substr(text.size() - suffix.size()) == suffix;
+}
+
+bool isNrrd(Bytes prefix) { return startsWith(prefix, "NRRD00"); }
+
+// MetaIO writes ObjectType first, but hand-written headers often start with the sizes.
+bool isMetaImage(Bytes prefix) {
+  return startsWith(prefix, "ObjectType") || startsWith(prefix, "NDims") || startsWith(prefix, "DimSize");
+}
+
+// sizeof_hdr in either byte order tells NIfTI-1 from -2; the magic tells both from ANALYZE 7.5.
+bool isNifti(Bytes prefix) {
+  if (prefix.size() < 348) return false;
+  std::string_view text = textOf(prefix);
+  int32_t size;
+  std::memcpy(&size, prefix.data(), 4);
+  int32_t swapped = int32_t(__builtin_bswap32(uint32_t(size)));
+  if ((size == 348 || swapped == 348) && (text.substr(344, 3) == "n+1" || text.substr(344, 3) == "ni1")) return true;
+  return (size == 540 || swapped == 540) && (text.substr(4, 3) == "n+2" || text.substr(4, 3) == "ni2");
+}
+
+bool isDicom(Bytes prefix) { return prefix.size() >= 132 && textOf(prefix).substr(128, 4) == "DICM"; }
+
+// Classic TIFF (42) and BigTIFF (43), in both byte orders.
+bool isTiff(Bytes prefix) {
+  if (prefix.size() < 4) return false;
+  return (prefix[0] == 'I' && prefix[1] == 'I' && (prefix[2] == 42 || prefix[2] == 43) && prefix[3] == 0) ||
+         (prefix[0] == 'M' && prefix[1] == 'M' && prefix[2] == 0 && (prefix[3] == 42 || prefix[3] == 43));
+}
+
+bool isVtkLegacy(Bytes prefix) { return startsWith(prefix, "# vtk DataFile"); }
+
+// An XML declaration or comments may come before the root element.
+bool isVti(Bytes prefix) { return textOf(prefix).substr(0, 512).find("<VTKFile") != std::string_view::npos; }
+
+bool isSlc(Bytes prefix) { return startsWith(prefix, "11111"); }
+
+// A slice folder may hold other files (notes, thumbnails); only the TIFF files are slices.
+Volume readTiffFolder(const std::vector<Path>& files, const std::string& name, const ReadOptions&) {
+  std::vector<Path> tiffs;
+  for (const auto& file : files)
+    if (isTiff(readFilePrefix(file, 4))) tiffs.push_back(file);
+  if (tiffs.empty()) throw InputError(name + ": holds no TIFF files");
+  return readTiffSlices(tiffs, name);
+}
+
+bool endsInGz(const Path& path) { return endsWith(toLower(path.filename().string()), ".gz"); }
+
+// The one list of formats. A folder holding files of several formats is read by the first of them
+// here that has a series reader, so DICOM comes before TIFF: a DICOM series folder may carry TIFF
+// previews, a TIFF slice folder no DICOM files.
+const std::vector<FormatInfo>& table() {
+  static const std::vector<FormatInfo> formats{
+      {.name = "nrrd",
+       .title = "NRRD",
+       .description = "Teem's nearly raw raster data: attached or detached header, raw, text, hex, gzip or bzip2 data",
+       .extensions = {".nrrd", ".nhdr"},
+       .magicText = "`NRRD00` at byte 0",
+       .matches = isNrrd,
+       .trustExtension = true,
+       .read = [](const Path& path, const ReadOptions&) { return readNrrd(path); },
+       .write = [](const Volume& volume, const Path& temporary, const Path& target,
+                   const WriteOptions& options) { writeNrrd(volume, temporary, target, options.compress); },
+       .writeExtensions = {".nrrd"},
+       .compression = "gzip",
+       .keeps = {.spacing = true, .origin = true, .orientation = true, .channels = true, .unit = true}},
+      {.name = "metaimage",
+       .title = "MetaImage",
+       .description = "ITK's MetaImage: one file (.mha) or a header beside its data (.mhd)",
+       .extensions = {".mha", ".mhd"},
+       .magicText = "`ObjectType`, `NDims` or `DimSize` at byte 0",
+       .matches = isMetaImage,
+       .trustExtension = true,
+       .read = [](const Path& path, const ReadOptions&) { return readMetaImage(path); },
+       // .mhd writes its data beside the header, under the same no-clobber rule as the header.
+       .write = [](const Volume& volume, const Path& temporary, const Path& target,
+                   const WriteOptions& options) {
+         writeMetaImage(volume, temporary, target, options.compress, options.overwrite);
+       },
+       .writeExtensions = {".mha", ".mhd"},
+       .compression = "zlib (.mhd: data in .zraw, else .raw)",
+       .keeps = {.spacing = true, .origin = true, .orientation = true, .channels = true}},
+      {.name = "nifti",
+       .title = "NIfTI",
+       .description = "NIfTI-1 and -2: one file or a .hdr/.img pair, gzip-compressed or not",
+       .extensions = {".nii", ".nii.gz", ".hdr", ".img", ".img.gz"},
+       .magicText = "`sizeof_hdr` 348 and `n+1`/`ni1` at byte 344, or 540 and `n+2`/`ni2` at byte 4",
+       .matches = isNifti,
+       .trustExtension = true,
+       .read = [](const Path& path, const ReadOptions&) { return readNifti(path); },
+       // Tools tell .nii from .nii.gz by the name, so the name decides, not `compress`.
+       .write = [](const Volume& volume, const Path& temporary, const Path& target,
+                   const WriteOptions&) { writeNifti(volume, temporary, endsInGz(target)); },
+       .writeExtensions = {".nii", ".nii.gz"},
+       .compression = "gzip when the name ends in .gz (the name decides)",
+       .keeps = {.spacing = true, .origin = true, .orientation = true, .channels = true, .unit = true}},
+      {.name = "dicom",
+       .title = "DICOM",
+       .description = "DICOM through GDCM: a series folder, or one file (multi-frame too)",
+       .extensions = {".dcm", ".dicom", ".ima"},
+       .magicText = "`DICM` at byte 128",
+       .matches = isDicom,
+       .trustExtension = true,
+       .read = [](const Path& path, const ReadOptions& options) {
+         return readDicomSeries({path}, path.string(), options.series);
+       },
+       .readSeries = [](const std::vector<Path>& files, const std::string& name, const ReadOptions& options) {
+         return readDicomSeries(files, name, options.series);
+       },
+       .keeps = {.spacing = true, .origin = true, .orientation = true, .channels = true, .unit = true}},
+      {.name = "tiff",
+       .title = "TIFF",
+       .description = "TIFF and BigTIFF through libtiff: page stacks, ImageJ and OME hyperstacks, slice folders and globs",
+       .extensions = {".tif", ".tiff", ".ome.tif", ".ome.tiff", ".btf", ".tf8", ".tf2"},
+       .magicText = "`II*\\0`, `MM\\0*`, or BigTIFF's `II+\\0`, `MM\\0+`",
+       .matches = isTiff,
+       .read = [](const Path& path, const ReadOptions&) { return readTiff(path); },
+       .readSeries = readTiffFolder,
+       .write = [](const Volume& volume, const Path& temporary, const Path&,
+                   const WriteOptions& options) { writeTiffStack(volume, temporary, options.compress); },
+       .writeExtensions = {".tif", ".tiff"},
+       .compression = "deflate",
+       .keeps = {.spacing = true, .channels = true, .unit = true, .displayRange = "written (ImageJ min/max), not read"}},
+      {.name = "vtk",
+       .title = "VTK legacy",
+       .description = "VTK legacy STRUCTURED_POINTS, ASCII or binary",
+       .extensions = {".vtk"},
+       .magicText = "`# vtk DataFile` at byte 0",
+       .matches = isVtkLegacy,
+       .trustExtension = true,
+       .read = [](const Path& path, const ReadOptions&) { return readVtkLegacy(path); },
+       .keeps = {.spacing = true, .origin = true, .channels = true}},
+      {.name = "vti",
+       .title = "VTK XML",
+       .description = "VTK XML ImageData: ASCII, inline or appended binary, zlib-compressed or not",
+       .extensions = {".vti"},
+       .magicText = "`<VTKFile` in the first 512 bytes",
+       .matches = isVti,
+       .read = [](const Path& path, const ReadOptions&) { return readVti(path); },
+       .keeps = {.spacing = true, .origin = true, .orientation = true, .channels = true}},
+      {.name = "slc",
+       .title = "SLC",
+       .description = "SLC volumes (vtkSLCReader's format): 8 bits per voxel, run-length compressed or not",
+       .extensions = {".slc"},
+       .magicText = "`11111` at byte 0",
+       .matches = isSlc,
+       .read = [](const Path& path, const ReadOptions&) { return readSlc(path); },
+       .keeps = {.spacing = true, .unit = true}},
+      // No magic: only --format raw or the extension pick it, and the reader then asks for the
+      // options that describe the file.
+      {.name = "raw",
+       .title = "raw",
+       .description = "headerless voxels, described by --dims, --type and the other raw options",
+       .extensions = {".raw", ".bin", ".dat"},
+       .trustExtension = true,
+       .read = readRaw},
+  };
+  return formats;
+}
+
+}  // namespace
+
+const std::vector<FormatInfo>& allFormats() { return table(); }
+
+const FormatInfo* findFormat(std::string_view name) {
+  for (const auto& format : table())
+    if (format.name == name) return &format;
+  return nullptr;
+}
+
+const FormatInfo* formatFromExtension(const std::filesystem::path& path) {
+  std::string name = toLower(path.filename().string());
+  const FormatInfo* found = nullptr;
+  size_t foundLength = 0;
+  for (const auto& format : table())
+    for (const auto& extension : format.extensions)
+      if (extension.size() > foundLength && endsWith(name, extension)) {
+        found = &format;
+        foundLength = extension.size();
+      }
+  return found;
+}
+
+const FormatInfo* formatFromMagic(std::span<const uint8_t> prefix) {
+  for (const auto& format : table())
+    if (format.matches && format.matches(prefix)) return &format;
+  return nullptr;
+}
+
+}  // namespace fathom
