@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cstring>
 #include <map>
 #include <set>
@@ -37,7 +38,8 @@ Bytes dicomPreamble() {
   return bytes;
 }
 
-// Small headers of each format with a magic test, written independently of the tests themselves.
+// Small headers of each format that has a magic test, written from the formats' specifications
+// rather than from the registry's tests.
 std::map<std::string, std::vector<Bytes>> craftedHeaders() {
   return {
       {"nrrd", {bytesOf("NRRD0004\ntype: float\ndimension: 3\n"), bytesOf("NRRD0001\n")}},

@@ -13,8 +13,8 @@
 
 namespace fathom {
 
-// What of a volume survives a format: what its reader fills in, and for a writable format what
-// its writer stores too (a writer stores nothing its reader would not read back, except as noted).
+// What of a volume's grid survives a format, for listings and docs: what the reader fills in,
+// which for a writable format is also what its writer stores (displayRange notes the exception).
 struct FormatKeeps {
   bool spacing = false;
   bool origin = false;
