@@ -22,3 +22,11 @@ foreach(area core io ops pipeline render analysis document cli)
     gtest_discover_tests(fathom_tests_${area} NO_PRETTY_VALUES DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
   endif()
 endforeach()
+
+# The references generated from the code's own descriptions (docs tables, JSON Schema) must be
+# current, and the library's folders must include only the layers below them.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME generated_references_are_current
+         COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/update-generated.py --check $<TARGET_FILE:fathom_app>)
+add_test(NAME layers_include_only_lower_layers
+         COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check-layers.py)

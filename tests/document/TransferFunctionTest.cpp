@@ -223,33 +223,3 @@ TEST(StepArgument, RejectsWithTheParameter) {
 
 }  // namespace
 }  // namespace fathom
-
-namespace fathom {
-namespace {
-
-// The JSON Schema (schema/transfer-function.schema.json, generated from `fathom ops --json`) must
-// describe every operation of the registry with exactly its parameters; regenerate it when an
-// operation or parameter is added.
-TEST(TransferFunctionSchema, DescribesEveryOperationAndParameter) {
-  std::ifstream stream(std::filesystem::path(FATHOM_SOURCE_DIR) / "schema/transfer-function.schema.json");
-  ASSERT_TRUE(stream) << "schema file missing";
-  nlohmann::json schema = nlohmann::json::parse(stream);
-  EXPECT_EQ(schema["$schema"], "https://json-schema.org/draft/2020-12/schema");
-  std::map<std::string, std::set<std::string>> described;
-  for (const auto& step : schema["$defs"]["step"]["oneOf"]) {
-    std::set<std::string> names;
-    for (const auto& [key, value] : step["properties"].items())
-      if (key != "op" && key != "enabled") names.insert(key);
-    described[step["properties"]["op"]["const"].get<std::string>()] = names;
-  }
-  for (const auto* info : allOperations()) {
-    ASSERT_TRUE(described.count(info->name)) << info->name << " is missing from the schema";
-    std::set<std::string> names;
-    for (const auto& spec : info->params) names.insert(spec.name);
-    EXPECT_EQ(described[info->name], names) << info->name;
-  }
-  EXPECT_EQ(described.size(), allOperations().size());
-}
-
-}  // namespace
-}  // namespace fathom
