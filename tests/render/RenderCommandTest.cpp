@@ -1,6 +1,8 @@
 // fathom render and fathom slice from the command line.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <nlohmann/json.hpp>
 
 #include "TestData.h"
@@ -94,6 +96,28 @@ TEST(RenderCommand, BadOptionsAreUsageErrors) {
                             nullptr, &err),
             2);
   EXPECT_NE(err.find("--iso"), std::string::npos) << err;
+}
+
+// The flags come from the setting tables: the range a document allows is the range the command
+// line allows, and a refusal names the flag (exit 2, one line).
+TEST(RenderCommand, FlagsTakeTheDocumentsRanges) {
+  auto directory = test::temporaryDirectory("render-ranges");
+  auto input = writeBall(directory);
+  auto run = [&](const std::string& flags, std::string* err = nullptr) {
+    std::filesystem::remove(directory / "r.png");
+    return test::runFathom("render '" + input.string() + "' -o '" + (directory / "r.png").string() + "' --size 32x32 " + flags,
+                           nullptr, err);
+  };
+  EXPECT_EQ(run("--fov 175"), 0);  // [1, 170] before, where a document allowed (0, 180)
+  EXPECT_EQ(run("--projection orthographic --iso 1 --iso 2 --mode iso --jitter off"), 0);
+  std::string err;
+  for (const char* bad : {"--fov 180", "--size 0x5", "--elevation 91", "--azimuth nan", "--range 5,1", "--zoom 0",
+                          "--shading maybe", "--background mauve", "--clip-planes 0,0,0,1"}) {
+    EXPECT_EQ(run(bad, &err), 2) << bad;
+    std::string flag = std::string(bad).substr(0, std::string(bad).find(' '));
+    EXPECT_EQ(err.rfind("fathom: " + flag, 0), 0u) << bad << ": " << err;
+    EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+  }
 }
 
 TEST(SliceCommand, KeepsThePhysicalAspectRatio) {
