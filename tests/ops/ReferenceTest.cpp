@@ -1,6 +1,7 @@
 // Agreement with independent implementations on real data: the outputs in reference/ were made by
 // reference/make_references.py (scipy.ndimage with mode='nearest'; numpy for diffusion and
-// equalize) on a 16³ crop of vtk-headmr/HeadMRVolume.raw, read here directly as raw bytes.
+// equalize) on a 16³ crop of vtk-headmr/HeadMRVolume.raw (VTK's example data, BSD-3-Clause), kept
+// beside them as reference/headmr-crop16.u8 (4 KiB, z slowest) so a fresh clone runs these tests.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -13,15 +14,14 @@ using namespace fathom::test;
 
 namespace {
 constexpr int64_t edge = 16;
-const Index3 cropLower{16, 20, 13};  // x, y, z, as CROP in make_references.py
 
-Volume loadCrop(const std::filesystem::path& raw, bool squareRoot) {
-  std::ifstream stream(raw, std::ios::binary);
-  std::vector<unsigned char> bytes(48 * 62 * 42);
+Volume loadCrop(bool squareRoot) {
+  std::ifstream stream(std::string(FATHOM_SOURCE_DIR) + "/tests/ops/reference/headmr-crop16.u8", std::ios::binary);
+  std::vector<unsigned char> bytes(size_t(edge * edge * edge));
   stream.read(reinterpret_cast<char*>(bytes.data()), std::streamsize(bytes.size()));
   EXPECT_EQ(stream.gcount(), std::streamsize(bytes.size()));
   return makeVolume({edge, edge, edge}, [&](int64_t x, int64_t y, int64_t z) {
-    float value = float(bytes[size_t(((z + cropLower.z) * 62 + (y + cropLower.y)) * 48 + (x + cropLower.x))]);
+    float value = float(bytes[size_t((z * edge + y) * edge + x)]);
     // The "f32" input: sqrt and the product are correctly rounded in numpy and here alike.
     return squareRoot ? std::sqrt(value) * 1.7f : value;
   });
@@ -48,10 +48,9 @@ struct ReferenceCase {
 class ReferenceAgreement : public ::testing::TestWithParam<ReferenceCase> {};
 
 TEST_P(ReferenceAgreement, MatchesTheIndependentImplementation) {
-  FATHOM_REQUIRE_SHARED(raw, "vtk-headmr/HeadMRVolume.raw");
   const ReferenceCase& c = GetParam();
   const bool floatInput = c.reference.find("_f32") != std::string::npos;
-  Volume volume = loadCrop(raw, floatInput);
+  Volume volume = loadCrop(floatInput);
   auto op = makeOp(c.op, c.params, volume);
   auto result = computeWhole(*op, volume);
   auto expected = loadReference(c.reference);

@@ -79,6 +79,7 @@ TEST(Bound, HoldsForEveryOperation) {
 TEST(Bound, HoldsForRandomChains) {
   std::mt19937 random(23);
   std::vector<std::string> names = test::allOperationNames();
+  int bounded = 0, withoutEqualize = 0;
   for (int chain = 0; chain < 16; ++chain) {
     std::vector<TransferStep> steps;
     std::string what;
@@ -88,8 +89,19 @@ TEST(Bound, HoldsForRandomChains) {
       steps.push_back(sampleStep(op, index % 2));
       what += (index ? " -> " : "") + op;
     }
-    expectBoundsHold(steps, what);
+    const int chainBounded = expectBoundsHold(steps, what);
+    bounded += chainBounded;
+    // A chain without a step that needs its whole input bounds some of its 40 boxes.
+    bool whole = std::any_of(steps.begin(), steps.end(),
+                             [](const TransferStep& step) { return step.op == "equalize" || step.op == "depth_normalize"; });
+    if (!whole) {
+      ++withoutEqualize;
+      EXPECT_GT(chainBounded, 0) << what << " bounded no box";
+    }
   }
+  // Otherwise the test would pass while checking nothing.
+  EXPECT_GT(withoutEqualize, 4);
+  EXPECT_GT(bounded, 40);
 }
 
 TEST(Bound, AConstantRegionStaysThatConstantThroughSmoothingOrderAndSharpening) {

@@ -282,6 +282,25 @@ TEST(Session, RejectsBadEditsAndKeepsTheChain) {
   }
 }
 
+// The explorer's checkbox: a disabled step is skipped (the chain's output is the chain without
+// it) and enabling it again brings back the first result, from the caches.
+TEST(Session, DisablingAStepSkipsItAndEnablingRestoresIt) {
+  auto volume = noise({20, 18, 16});
+  Session session(volume, threeSteps(), {.mode = EvaluationMode::Integrated, .brickSize = 8});
+  std::vector<float> all(size_t(volume->voxelCount())), without(all.size()), again(all.size());
+  session.evaluate(volume->grid().bounds(), all);
+  session.setStepEnabled(1, false);
+  EXPECT_FALSE(session.chain().steps[1].enabled);
+  session.evaluate(volume->grid().bounds(), without);
+  std::vector<TransferStep> skipped = threeSteps().steps;
+  skipped.erase(skipped.begin() + 1);
+  EXPECT_EQ(bitDifferences(reconstructed(volume, skipped), without, "step 1 disabled"), 0);
+  session.setStepEnabled(1, true);
+  session.evaluate(volume->grid().bounds(), again);
+  EXPECT_EQ(bitDifferences(all, again, "step 1 enabled again"), 0);
+  EXPECT_THROW(session.setStepEnabled(3, false), ParameterError);
+}
+
 TEST(Session, ModesAgreeThroughTheSession) {
   auto volume = noise({30, 26, 22});
   auto expected = reconstructed(volume, threeSteps().steps);

@@ -166,12 +166,7 @@ TEST(Equivalence, BadParametersNameTheStep) {
 
 TEST(Equivalence, RealVolume) {
   FATHOM_REQUIRE_SHARED(path, "vtk-headmr/HeadMRVolume.mhd");
-  std::shared_ptr<const Volume> volume;
-  try {
-    volume = std::make_shared<const Volume>(readVolume(path));
-  } catch (const UnsupportedError& error) {
-    GTEST_SKIP() << "no MetaImage reader yet: " << error.what();
-  }
+  auto volume = std::make_shared<const Volume>(readVolume(path));
   const std::vector<std::vector<TransferStep>> chains{
       {{"median", {{"size", 3.0}}}, {"gaussian", {{"sigma", 1.5}}}, {"laplacian_sharpen", {{"strength", 0.5}}}},
       {{"equalize", {}}, {"gradient_magnitude", {}}},

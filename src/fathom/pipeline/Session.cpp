@@ -89,7 +89,8 @@ void Session::setStepParameter(size_t step, const std::string& name, ParamValue 
 void Session::setStepEnabled(size_t step, bool enabled, int channel) {
   std::lock_guard lock(mutex_);
   auto& steps = editableSteps(channel);
-  if (step >= steps.size()) throw ParameterError("/steps/" + std::to_string(step) + ": no such step");
+  if (step >= steps.size())
+    throw ParameterError::at("/steps/" + std::to_string(step), "no such step (the chain has " + std::to_string(steps.size()) + ")");
   if (steps[step].enabled == enabled) return;
   steps[step].enabled = enabled;
   supersede();
@@ -106,12 +107,6 @@ void Session::setMemoryBudget(uint64_t bytes) {
   engine_->setMemoryBudget(bytes);
   std::lock_guard lock(previewMutex_);
   if (preview_) preview_->setMemoryBudget(previewBudget(bytes, preview_->volume(), previewSteps(preview_->chain())));
-}
-
-void Session::setExpectedFraction(double fraction) {
-  std::lock_guard lock(mutex_);
-  options_.expectedFraction = fraction;
-  if (options_.mode == EvaluationMode::Hybrid) supersede();
 }
 
 void Session::cancel() {

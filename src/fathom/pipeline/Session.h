@@ -56,7 +56,6 @@ class Session {
   void setStepEnabled(size_t step, bool enabled, int channel = -1);
   void setMode(EvaluationMode mode);
   void setMemoryBudget(uint64_t bytes);
-  void setExpectedFraction(double fraction);
   // Supersedes every request in flight without changing anything.
   void cancel();
 
