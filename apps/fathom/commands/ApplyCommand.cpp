@@ -1,8 +1,7 @@
 // fathom apply IN -o OUT [--step NAME[:key=value,...]]... [--tf TF.json] [--eval MODE] [--memory M]
 //              [--channel C] [--stats] [--force]
-// Evaluates the chain through the engine and writes the float32 result. In integrated mode the
-// output is computed slab by slab of bricks, so the caches only ever hold the few slabs the next
-// one needs (the default budget is sized for that), not one volume per step.
+// Evaluates the chain (pipeline/ApplyChain.h streams it slab by slab) and writes the float32
+// result, with a progress bar on a terminal.
 #include <unistd.h>
 
 #include <chrono>
@@ -15,6 +14,7 @@
 #include "fathom/core/Error.h"
 #include "fathom/io/OutputFile.h"
 #include "fathom/document/TransferFunction.h"
+#include "fathom/pipeline/ApplyChain.h"
 #include "fathom/pipeline/Session.h"
 
 namespace fathom::app {
@@ -65,63 +65,39 @@ int runApply(const ApplyArgs& args) {
   checkWritable(args.output, args.force);
 
   auto volume = std::make_shared<const Volume>(readVolume(args.input.path, args.input.readOptions()));
-  const Grid& grid = volume->grid();
-  if (args.channel >= volume->channelCount())
-    throw ParameterError("--channel " + std::to_string(args.channel) + ": " + args.input.path + " has " +
-                         std::to_string(volume->channelCount()) + " channel(s)");
-  std::vector<int> channels;
-  if (args.channel >= 0) channels.push_back(args.channel);
-  else
-    for (int channel = 0; channel < volume->channelCount(); ++channel) channels.push_back(channel);
-
-  SessionOptions options;
+  ApplyOptions options;
   options.mode = mode;
-  options.expectedFraction = 1.0;  // apply reads every voxel
   if (!args.memory.empty()) options.memoryBudget = parseMemorySize(args.memory);
-  Session session(volume, tf.chain(), options);
-  if (args.memory.empty() && mode != EvaluationMode::Reconstruct) {
-    // Streaming slab by slab needs, per brick-cached step, the layer of bricks being computed and
-    // the layers just below and above it (halos); anything more only lets finished slabs linger.
-    size_t cachedSteps = 0;
-    for (int channel : channels)
-      for (const auto& step : session.evaluation(channel)->steps()) cachedSteps += step.evaluation == "cached";
-    const uint64_t layerBytes =
-        uint64_t(grid.dims.x) * uint64_t(grid.dims.y) * uint64_t(session.engine()->brickSize()) * sizeof(float);
-    session.setMemoryBudget(std::min(defaultMemoryBudget(), std::max<uint64_t>(16ull << 20, cachedSteps * 3 * layerBytes)));
-  }
-
-  Volume output(grid, int(channels.size()), VoxelType::F32);
-  output.metadata = volume->metadata;
-  for (size_t index = 0; index < channels.size(); ++index) {
-    const int channel = channels[index];
-    Progress progress(channels.size() > 1 ? "channel " + std::to_string(channel) : std::string("applying"));
-    progress.update(0);
-    auto evaluation = session.evaluation(channel);
-    std::span<float> target = output.channel(int(index));
-    if (evaluation->fullyMaterialized()) {
-      auto values = evaluation->evaluateVolume();
-      std::copy(values->begin(), values->end(), target.begin());
-    } else {
-      // Slabs of one brick layer, bottom to top: each needs only the layer below it in the caches.
-      const int64_t slab = session.engine()->brickSize();
-      const int64_t sliceVoxels = grid.dims.x * grid.dims.y;
-      for (int64_t z = 0; z < grid.dims.z; z += slab) {
-        Box box{{0, 0, z}, {grid.dims.x, grid.dims.y, std::min(grid.dims.z, z + slab)}};
-        evaluation->evaluate(box, target.subspan(size_t(z * sliceVoxels), size_t(box.voxelCount())), box);
-        evaluation->releaseBelow(box.upper.z);
-        progress.update(double(box.upper.z) / double(grid.dims.z));
-      }
+  if (args.channel >= 0) options.channels = {args.channel};
+  const bool severalChannels = args.channel < 0 && volume->channelCount() > 1;
+  std::unique_ptr<Progress> progress;
+  int shownChannel = -1;
+  options.progress = [&](int channel, double fraction) {
+    if (channel != shownChannel) {
+      progress.reset();  // ends the previous channel's line
+      progress = std::make_unique<Progress>(severalChannels ? "channel " + std::to_string(channel) : std::string("applying"));
+      shownChannel = channel;
     }
-    progress.update(1);
-  }
+    progress->update(fraction);
+  };
+  AppliedChain applied = [&] {
+    try {
+      return applyChain(volume, tf.chain(), options);
+    } catch (const ParameterError& error) {
+      if (error.path() != "channel") throw;
+      throw ParameterError("--channel " + std::to_string(args.channel) + ": " + args.input.path + " has " +
+                           std::to_string(volume->channelCount()) + " channel(s)");
+    }
+  }();
+  progress.reset();
 
   WriteOptions writeOptions;
   writeOptions.overwrite = args.force;
-  writeVolume(output, args.output, writeOptions);
+  writeVolume(applied.output, args.output, writeOptions);
 
   if (args.stats) {
     nlohmann::json all = nlohmann::json::array();
-    for (int channel : channels) all.push_back(toJson(session.stats(channel)));
+    for (const SessionStats& stats : applied.stats) all.push_back(toJson(stats));
     std::cout << (all.size() == 1 ? all[0] : all).dump(2) << "\n";
   }
   return 0;

@@ -65,7 +65,7 @@ void addAutotfCommand(CLI::App& app, Action& action) {
   command->add_option("-o,--output", args->output, "transfer-function document to write (.json)")->required();
   command->add_option("--peaks", args->peaks, "keep these peaks (ranks as `fathom isovalues` lists them), e.g. 1,2")
       ->delimiter(',');
-  command->add_option("--sigma", args->sigma, "detector scale in voxels (default 1)")->check(CLI::NonNegativeNumber);
+  command->add_option("--sigma", args->sigma, "detector scale in voxels: 0 (none) or the gaussian's sigma range (default 1)");
   command->add_option("--channel", args->channel, "channel (default 0)");
   command->add_flag("--force", args->force, "replace an existing file");
   command->callback([args, &action] { action = [args] { return runAutotf(*args); }; });

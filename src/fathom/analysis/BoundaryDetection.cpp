@@ -69,8 +69,8 @@ BoundaryField detectBoundaries(const Volume& volume, int channel, double sigma) 
   if (channel < 0 || channel >= volume.channelCount())
     throw ParameterError("boundary detection: channel " + std::to_string(channel) + " does not exist (the volume has " +
                          std::to_string(volume.channelCount()) + ")");
-  if (!std::isfinite(sigma) || sigma < 0)
-    throw ParameterError("boundary detection: sigma must be >= 0 voxels (got " + std::to_string(sigma) + ")");
+  // 0 means no smoothing; any other scale is the gaussian's sigma, held to that operation's own range.
+  if (sigma != 0) validateParameters({*findParameter(*findOperation("gaussian"), "sigma")}, {{"sigma", sigma}}, "sigma");
   const Grid& grid = volume.grid();
   std::span<const float> original = volume.channel(channel);
   float minimum = 0, maximum = 0;
