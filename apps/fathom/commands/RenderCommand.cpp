@@ -40,12 +40,6 @@ double secondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-bool isJpeg(const std::filesystem::path& path) {
-  std::string extension = path.extension().string();
-  for (char& c : extension) c = char(std::tolower(static_cast<unsigned char>(c)));
-  return extension == ".jpg" || extension == ".jpeg";
-}
-
 std::filesystem::path framePath(const std::filesystem::path& output, int frame) {
   char suffix[16];
   std::snprintf(suffix, sizeof suffix, "_%03d", frame);
@@ -60,6 +54,7 @@ int runRender(const RenderArgs& args) {
   if (!args.transferFunction.empty()) tf = readTransferFunction(args.transferFunction);
   for (const auto& text : args.steps) tf.steps.push_back(parseStepArgument(text));
   std::filesystem::path output = args.output;
+  checkImageExtension(output);
   if (args.turntable == 0) checkWritable(output, args.force);
   auto volume = std::make_shared<const Volume>(readVolume(args.input.path, args.input.readOptions()));
   double readSeconds = secondsSince(start);
@@ -106,8 +101,7 @@ int runRender(const RenderArgs& args) {
     total.totalVoxels = stats.totalVoxels;
     auto encodeStart = std::chrono::steady_clock::now();
     std::filesystem::path path = args.turntable > 0 ? framePath(output, frame) : output;
-    if (isJpeg(path)) writeJpeg(image, path, args.force, args.jpegQuality);
-    else writePng(image, path, args.force);
+    writeImage(image, path, args.force, args.jpegQuality);
     encodeSeconds += secondsSince(encodeStart);
   }
 

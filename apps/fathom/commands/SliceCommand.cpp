@@ -32,6 +32,7 @@ int runSlice(const SliceArgs& args) {
   TransferFunction tf;
   if (!args.transferFunction.empty()) tf = readTransferFunction(args.transferFunction);
   for (const auto& text : args.steps) tf.steps.push_back(parseStepArgument(text));
+  checkImageExtension(args.output);
   checkWritable(args.output, args.force);
   auto volume = std::make_shared<const Volume>(readVolume(args.input.path, args.input.readOptions()));
   if (args.channel < 0 || args.channel >= volume->channelCount())
@@ -50,9 +51,7 @@ int runSlice(const SliceArgs& args) {
   Field& field = *channel.field;
   Image image = renderSlice(field, coloring, range, axis, index);
   std::filesystem::path output = args.output;
-  std::string extension = output.extension().string();
-  if (extension == ".jpg" || extension == ".jpeg" || extension == ".JPG") writeJpeg(image, output, args.force);
-  else writePng(image, output, args.force);
+  writeImage(image, output, args.force);
   return 0;
 }
 

@@ -227,13 +227,25 @@ TransferFunction parseTransferFunction(const json& original, const std::string& 
 }
 
 TransferFunction readTransferFunction(const std::filesystem::path& path) {
+  // A folder, a FIFO or a device is refused before it is opened: reading a FIFO blocks forever.
+  std::error_code error;
+  const auto status = std::filesystem::status(path, error);
+  if (error || !std::filesystem::exists(status))
+    throw IoError(path.string() + ": cannot open the transfer-function document (" +
+                  (error ? error.message() : std::string("no such file")) + ")");
+  if (std::filesystem::is_directory(status)) throw InputError(path.string() + ": is a folder, not a transfer-function document");
+  if (!std::filesystem::is_regular_file(status)) throw InputError(path.string() + ": is not a regular file");
+  // Documents are a few KiB; a huge one is not a document and must not be read whole.
+  constexpr uintmax_t kLargestDocument = 64u << 20;
+  if (std::filesystem::file_size(path, error) > kLargestDocument)
+    throw InputError(path.string() + ": larger than 64 MiB, not a transfer-function document");
   std::ifstream stream(path);
   if (!stream) throw IoError(path.string() + ": cannot open the transfer-function document");
   json document;
   try {
     document = json::parse(stream);
-  } catch (const json::parse_error& error) {
-    throw InputError(path.string() + ": not valid JSON: " + error.what());
+  } catch (const json::exception& failure) {  // syntax errors, and numbers beyond double (1e400)
+    throw InputError(path.string() + ": not valid JSON: " + failure.what());
   }
   return parseTransferFunction(document, path.string());
 }

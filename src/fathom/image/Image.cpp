@@ -97,6 +97,27 @@ void writeJpeg(const Image& image, const std::filesystem::path& path, bool overw
   writeBytes(encodeJpeg(image, quality), path, overwrite);
 }
 
+namespace {
+std::string lowerExtension(const std::filesystem::path& path) {
+  std::string extension = path.extension().string();
+  for (char& c : extension) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return extension;
+}
+}  // namespace
+
+void checkImageExtension(const std::filesystem::path& path) {
+  const std::string extension = lowerExtension(path);
+  if (extension != ".png" && extension != ".jpg" && extension != ".jpeg")
+    throw ParameterError(path.string() + ": images are written as .png or .jpg (" +
+                         (extension.empty() ? std::string("no extension") : "not " + extension) + ")");
+}
+
+void writeImage(const Image& image, const std::filesystem::path& path, bool overwrite, int jpegQuality) {
+  checkImageExtension(path);
+  if (lowerExtension(path) == ".png") writePng(image, path, overwrite);
+  else writeJpeg(image, path, overwrite, jpegQuality);
+}
+
 Image readPng(const std::filesystem::path& path) {
   png_image header;
   std::memset(&header, 0, sizeof header);

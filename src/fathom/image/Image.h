@@ -19,6 +19,11 @@ struct Image {
 // Both refuse to replace an existing file unless `overwrite` (IoError), and write atomically.
 void writePng(const Image& image, const std::filesystem::path& path, bool overwrite);
 void writeJpeg(const Image& image, const std::filesystem::path& path, bool overwrite, int quality = 90);
+// PNG or JPEG by the extension (.png, .jpg, .jpeg, any case). checkImageExtension throws
+// ParameterError naming the file for any other extension, so a command refuses `out.bmp` before
+// it computes anything, instead of writing PNG bytes under that name.
+void checkImageExtension(const std::filesystem::path& path);
+void writeImage(const Image& image, const std::filesystem::path& path, bool overwrite, int jpegQuality = 90);
 // Encodes to memory (for the later browser UI and for tests).
 std::vector<uint8_t> encodePng(const Image& image);
 std::vector<uint8_t> encodeJpeg(const Image& image, int quality = 90);
