@@ -8,7 +8,6 @@
 #include "fathom/core/Error.h"
 #include "fathom/core/Parallel.h"
 #include "fathom/pipeline/EvaluationMode.h"
-#include "fathom/pipeline/TaskIsolation.h"
 
 namespace fathom {
 
@@ -66,7 +65,7 @@ bool Engine::sourceBound(int channel, const Box& box, ValueBound& bound) {
   };
   // Isolated, as prepared() is: a thread waiting for this loop must not take up a task that needs
   // these cells (it would wait on this once_flag), and a cancelled caller must not cut it short.
-  std::call_once(cells->once, [&] { detail::runIsolated(computeCells); });
+  std::call_once(cells->once, [&] { runIsolated(computeCells); });
   Box area = box.intersected(grid.bounds());
   if (area.empty()) return false;
   bound = {std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
@@ -195,9 +194,9 @@ OperationPtr Engine::prepared(uint64_t key, const std::function<OperationPtr()>&
     if (!found) found = std::make_shared<Prepared>();
     slot = found;
   }
-  // Isolated (TaskIsolation.h): while `make` waits for its own parallel work this thread must not
+  // Isolated (core/Parallel.h): while `make` waits for its own parallel work this thread must not
   // pick up a task that waits for this same once_flag, and `make` must not be cut short.
-  std::call_once(slot->once, [&] { detail::runIsolated([&] { slot->op = make(); }); });
+  std::call_once(slot->once, [&] { runIsolated([&] { slot->op = make(); }); });
   return slot->op;
 }
 

@@ -12,7 +12,6 @@
 #include "fathom/ops/OperationRegistry.h"
 #include "fathom/pipeline/CostModel.h"
 #include "fathom/pipeline/LazyField.h"
-#include "fathom/pipeline/TaskIsolation.h"
 
 namespace fathom {
 
@@ -280,7 +279,7 @@ std::vector<float> Evaluation::evaluateWholeSoFar(const std::vector<PointwiseSte
 
 std::shared_ptr<const std::vector<float>> Evaluation::reconstruct(size_t first, size_t last, const float* input) const {
   std::shared_ptr<const std::vector<float>> result;
-  detail::runIsolated([&] { result = reconstructIsolated(first, last, input); });
+  runIsolated([&] { result = reconstructIsolated(first, last, input); });
   return result;
 }
 
@@ -382,9 +381,9 @@ void Evaluation::fetch(size_t stageIndex, const Box& region, float* out, const s
       // When the entry grows along one axis only (slabs streaming through), compute just the new
       // part; otherwise recompute the whole target (the values are the same, only time is lost).
       Box missing = missingPart(entry->valid, target);
-      // Isolated (TaskIsolation.h): this thread holds the entry's lock while it waits inside the
+      // Isolated (core/Parallel.h): this thread holds the entry's lock while it waits inside the
       // computation, and the entry must never be marked valid after a cut-short computation.
-      detail::runIsolated([&] {
+      runIsolated([&] {
         if (missing == entry->box) {
           computeStage(stageIndex, missing, entry->values, hints);
         } else {
@@ -433,8 +432,8 @@ void Evaluation::evaluate(const Box& region, std::span<float> out, const Box& hi
   if (region.empty()) return;
   token_.check();
   // The whole request runs as its own task tree, so a caller's cancelled task group cannot cut it
-  // short silently (TaskIsolation.h): it completes or throws.
-  detail::runIsolated([&] { evaluateIsolated(region, out, hint); });
+  // short silently (core/Parallel.h): it completes or throws.
+  runIsolated([&] { evaluateIsolated(region, out, hint); });
 }
 
 void Evaluation::evaluateIsolated(const Box& region, std::span<float> out, const Box& hint) const {

@@ -7,7 +7,6 @@
 #include "fathom/core/Memory.h"
 #include "fathom/core/Parallel.h"
 #include "fathom/pipeline/Evaluation.h"
-#include "fathom/pipeline/TaskIsolation.h"
 
 namespace fathom {
 
@@ -71,8 +70,8 @@ void LazyField::ensure(const Box& requested, const Box& likely) {
       if (computed_[slot].load(std::memory_order_relaxed)) continue;
       const Box box = brickBox(brick);
       brickValues.resize(size_t(box.voxelCount()));
-      // Isolated (TaskIsolation.h): this thread holds the brick's lock while it waits inside the work.
-      detail::runIsolated([&] { evaluation_->evaluate(box, brickValues, hint); });
+      // Isolated (core/Parallel.h): this thread holds the brick's lock while it waits inside the work.
+      runIsolated([&] { evaluation_->evaluate(box, brickValues, hint); });
       const int64_t row = box.size().x;
       for (int64_t z = box.lower.z; z < box.upper.z; ++z)
         for (int64_t y = box.lower.y; y < box.upper.y; ++y)

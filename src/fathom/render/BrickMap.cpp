@@ -6,8 +6,6 @@
 #include <limits>
 #include <thread>
 
-#include <tbb/task_arena.h>
-
 #include "fathom/core/Error.h"
 #include "fathom/core/Memory.h"
 #include "fathom/core/Parallel.h"
@@ -101,7 +99,7 @@ void BrickMap::ensure(int64_t bx, int64_t by, int64_t bz) {
   if (state.load(std::memory_order_acquire) == kRanged) return;
   // Isolated: while the field computes (perhaps in parallel), this thread must not pick up another
   // tile whose rays want this same brick, which would wait for itself.
-  tbb::this_task_arena::isolate([&] {
+  runIsolated([&] {
     uint8_t expected = kUnknown;
     if (state.compare_exchange_strong(expected, kClaimed, std::memory_order_acq_rel)) {
       try {

@@ -1,7 +1,5 @@
 #include "fathom/volume/Statistics.h"
 
-#include <tbb/parallel_reduce.h>
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -36,11 +34,11 @@ Statistics computeStatistics(std::span<const float> values, std::vector<double> 
   while (firstFinite < values.size() && !std::isfinite(values[firstFinite])) ++firstFinite;
   const double shift = firstFinite < values.size() ? values[firstFinite] : 0.0;
 
-  Moments moments = tbb::parallel_reduce(
-      tbb::blocked_range<size_t>(0, values.size(), 1 << 16), Moments{},
-      [&](const tbb::blocked_range<size_t>& range, Moments local) {
-        for (size_t index = range.begin(); index < range.end(); ++index) {
-          float value = values[index];
+  Moments moments = parallelReduce(
+      0, int64_t(values.size()), 1 << 16, Moments{},
+      [&](int64_t begin, int64_t end, Moments local) {
+        for (int64_t index = begin; index < end; ++index) {
+          float value = values[size_t(index)];
           if (!std::isfinite(value)) {
             ++local.nonFinite;
             continue;
