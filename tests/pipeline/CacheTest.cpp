@@ -222,17 +222,17 @@ TEST(Cancellation, AnEditCancelsTheOldFieldButKeepsItsBricks) {
 
 TEST(Cancellation, StopsBetweenBricksAndTheNextRequestFinishes) {
   auto volume = noise({96, 96, 96});
-  auto generation = std::make_shared<std::atomic<uint64_t>>(0);
+  CancelSource requests;
   auto engine = std::make_shared<Engine>(volume, EngineOptions{256 << 20, 8});
   EvaluationRequest request;
   request.steps = threeSteps().steps;
-  request.token = CancelToken(generation, 0);
+  request.token = requests.token();
   auto evaluation = Evaluation::build(engine, request);
   auto firstStep = engine->counters(evaluation->steps()[0].key);
   // Another front-end thread (a UI) supersedes the request as soon as its first brick is done.
   std::thread canceller([&] {
     while (firstStep->bricksComputed.load() == 0) std::this_thread::yield();
-    generation->fetch_add(1);
+    requests.cancel();
   });
   std::vector<float> values(size_t(volume->voxelCount()));
   EXPECT_THROW(evaluation->evaluate(volume->grid().bounds(), values), CancelledError);
@@ -241,7 +241,7 @@ TEST(Cancellation, StopsBetweenBricksAndTheNextRequestFinishes) {
   EXPECT_LT(firstStep->bricksComputed.load(), allBricks);
   // A new request on the same engine completes and reuses the finished bricks.
   uint64_t missesBefore = firstStep->cacheMisses.load();
-  request.token = CancelToken(generation, generation->load());
+  request.token = requests.token();
   auto next = Evaluation::build(engine, request);
   next->evaluate(volume->grid().bounds(), values);
   EXPECT_EQ(bitDifferences(reconstructed(volume, request.steps), values, "after cancellation"), 0);

@@ -17,6 +17,8 @@ namespace fathom {
 
 namespace {
 
+constexpr const char* kSuperseded = "the evaluation was superseded by a newer request";
+
 uint64_t hashBytes(uint64_t hash, std::string_view bytes) {
   // FNV-1a, then a final avalanche so nearby inputs land far apart.
   hash ^= 0xcbf29ce484222325ull;
@@ -186,7 +188,7 @@ void Evaluation::plan(const EvaluationRequest& request) {
   std::vector<PointwiseStep> pending;
   size_t nextGroup = 0;
   for (size_t position = 0; position < chain_.size(); ++position) {
-    token_.check();
+    token_.check(kSuperseded);
     ChainStep& step = chain_[position];
     StepPlan& entry = plan_[size_t(step.step)];
     if (nextGroup < groups.size() && groups[nextGroup].first == position) {
@@ -290,7 +292,7 @@ std::shared_ptr<const std::vector<float>> Evaluation::reconstructIsolated(size_t
   std::shared_ptr<std::vector<float>> owned;
   const float* current = input;
   for (size_t position = first; position <= last; ++position) {
-    token_.check();
+    token_.check(kSuperseded);
     const ChainStep& step = chain_[position];
     auto counters = engine_->counters(step.key);
     OperationPtr op = step.op;
@@ -373,7 +375,7 @@ void Evaluation::fetch(size_t stageIndex, const Box& region, float* out, const s
     }
     std::unique_lock lock(entry->mutex);
     if (!entry->valid.contains(need)) {
-      token_.check();
+      token_.check(kSuperseded);
       stage.counters->cacheMisses.fetch_add(1, std::memory_order_relaxed);
       // Compute what this request needs, what the entry already had (so `valid` stays one box),
       // and what the rest of the request (the hint) will need of this brick.
@@ -430,7 +432,7 @@ void Evaluation::evaluate(const Box& region, std::span<float> out, const Box& hi
     throw ParameterError("evaluation buffer holds " + std::to_string(out.size()) + " values, the region " +
                          std::to_string(region.voxelCount()));
   if (region.empty()) return;
-  token_.check();
+  token_.check(kSuperseded);
   // The whole request runs as its own task tree, so a caller's cancelled task group cannot cut it
   // short silently (core/Parallel.h): it completes or throws.
   runIsolated([&] { evaluateIsolated(region, out, hint); });

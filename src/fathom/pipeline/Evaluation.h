@@ -17,7 +17,7 @@
 #include <string>
 #include <vector>
 
-#include "fathom/pipeline/CancelToken.h"
+#include "fathom/core/CancelToken.h"
 #include "fathom/pipeline/Engine.h"
 #include "fathom/pipeline/EvaluationMode.h"
 #include "fathom/pipeline/Field.h"

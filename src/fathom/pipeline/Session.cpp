@@ -45,7 +45,7 @@ EvaluationMode Session::mode() const {
 }
 
 void Session::supersede() {
-  generation_->fetch_add(1);
+  requests_.cancel();
   evaluations_.clear();
   fields_.clear();
 }
@@ -127,23 +127,21 @@ std::shared_ptr<const Evaluation> Session::evaluation(int channel) {
     throw ParameterError("channel " + std::to_string(channel) + " does not exist (the volume has " +
                          std::to_string(engine_->volume().channelCount()) + ")");
   EvaluationRequest request;
-  uint64_t generation = 0;
   {
     std::lock_guard lock(mutex_);
     if (auto found = evaluations_.find(channel); found != evaluations_.end()) return found->second;
-    generation = generation_->load();
     request.channel = channel;
     request.steps = transferFunction_.stepsFor(channel);
     request.mode = options_.mode;
     bool ownSteps = &transferFunction_.stepsFor(channel) != &transferFunction_.steps;
     if (!ownSteps) request.groups = transferFunction_.groups;
     request.expectedFraction = options_.expectedFraction;
-    request.token = CancelToken(generation_, generation);
+    request.token = requests_.token();
   }
   // Built without the lock: materializing groups may take long, and an edit meanwhile cancels it.
   auto built = Evaluation::build(engine_, request);
   std::lock_guard lock(mutex_);
-  if (generation_->load() != generation) throw CancelledError("the transfer function changed while it was being planned");
+  if (request.token.cancelled()) throw CancelledError("the transfer function changed while it was being planned");
   auto& slot = evaluations_[channel];
   if (!slot) slot = built;
   return slot;

@@ -87,7 +87,7 @@ class Session {
   mutable std::mutex mutex_;  // guards everything below; never held while computing
   TransferFunction transferFunction_;
   SessionOptions options_;
-  std::shared_ptr<std::atomic<uint64_t>> generation_ = std::make_shared<std::atomic<uint64_t>>(0);
+  CancelSource requests_;  // cancelled by every edit: the snapshots' tokens come from it
   std::map<int, std::shared_ptr<const Evaluation>> evaluations_;
   std::map<int, std::shared_ptr<Field>> fields_;
   int previewFactor_ = 1;

@@ -52,6 +52,7 @@ typedef int32_t Vec4i __attribute__((vector_size(16)));
 constexpr int kTile = 16;
 constexpr float kOpaque = 0.99f;
 constexpr int kMaxChannels = 8;
+constexpr const char* kRenderCancelled = "render cancelled";
 
 // A deterministic per-pixel offset in [0, 1): the same picture every time, no wood grain.
 float jitterOf(int x, int y) {
@@ -772,7 +773,8 @@ std::array<double, 2> VolumeRenderer::colorRange(int index) {
   return *channel.range;
 }
 
-Image VolumeRenderer::render(const RenderSettings& settings, RenderStats* stats, const std::atomic<bool>* cancel) {
+Image VolumeRenderer::render(const RenderSettings& settings, RenderStats* stats, const CancelToken& cancel) {
+  cancel.check(kRenderCancelled);
   auto start = std::chrono::steady_clock::now();
   FrameSetup frame;
   frame.mode = parseMode(settings.mode);
@@ -894,7 +896,7 @@ Image VolumeRenderer::render(const RenderSettings& settings, RenderStats* stats,
   parallelFor(0, int64_t(tilesX) * tilesY, 1, [&](int64_t begin, int64_t end) {
     TileCounters counters;
     for (int64_t tile = begin; tile < end; ++tile) {
-      if (cancel && cancel->load(std::memory_order_relaxed)) {
+      if (cancel.cancelled()) {
         cancelled = true;
         return;
       }
@@ -919,7 +921,7 @@ Image VolumeRenderer::render(const RenderSettings& settings, RenderStats* stats,
     samples += counters.samples;
     skipped += counters.skipped;
   });
-  if (cancelled) throw CancelledError("render cancelled");
+  if (cancelled) throw CancelledError(kRenderCancelled);
   if (stats) {
     stats->prepareSeconds = prepareSeconds;
     stats->traceSeconds = secondsSince(traceStart);
@@ -935,7 +937,7 @@ Image VolumeRenderer::render(const RenderSettings& settings, RenderStats* stats,
 }
 
 Image VolumeRenderer::renderPreview(const RenderSettings& settings, int factor, RenderStats* stats,
-                                    const std::atomic<bool>* cancel) {
+                                    const CancelToken& cancel) {
   if (factor <= 1) return render(settings, stats, cancel);
   RenderSettings coarse = settings;
   coarse.view.width = std::max(1, settings.view.width / factor);

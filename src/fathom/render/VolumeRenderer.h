@@ -9,13 +9,13 @@
 // attenuated_mip, iso (first crossing of any iso-value, refined, shaded), boundary (opacity from
 // the processed field's gradient magnitude, optionally only above a threshold).
 #include <array>
-#include <atomic>
 #include <memory>
 #include <optional>
 #include <vector>
 
 #include <vector>  // before Field.h, which uses std::vector without including it
 
+#include "fathom/core/CancelToken.h"
 #include "fathom/pipeline/Field.h"
 #include "fathom/render/Image.h"
 #include "fathom/render/RenderSettings.h"
@@ -55,12 +55,12 @@ class VolumeRenderer {
   VolumeRenderer& operator=(const VolumeRenderer&) = delete;
 
   // Renders settings.view.width x height. Throws ParameterError on bad settings, CancelledError
-  // when *cancel becomes true (checked per tile).
-  Image render(const RenderSettings& settings, RenderStats* stats = nullptr,
-               const std::atomic<bool>* cancel = nullptr);
+  // when `cancel` is cancelled (checked before the frame and per 16x16-pixel tile; the renderer
+  // stays usable, and what the frame learned about the bricks is kept).
+  Image render(const RenderSettings& settings, RenderStats* stats = nullptr, const CancelToken& cancel = {});
   // Renders at 1/factor of the size and scales it up: the first, fast image while a user drags.
   Image renderPreview(const RenderSettings& settings, int factor = 4, RenderStats* stats = nullptr,
-                      const std::atomic<bool>* cancel = nullptr);
+                      const CancelToken& cancel = {});
 
   // Renders channel `index` from another field of the same grid (the session's field after an
   // edit), forgetting what was learned about the old one but keeping its buffers. Not while a
