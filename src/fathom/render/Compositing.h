@@ -1,0 +1,142 @@
+#pragma once
+// dvr and boundary: front-to-back emission-absorption compositing of shaded samples, stopping at
+// opacity kOpaque. dvr's opacity comes from the color table (and the depth of surface layers
+// crossed between samples), boundary's from the gradient magnitude. Several channels combine per
+// sample: 1 - prod(1 - a_c), colors weighted by a_c.
+#include <algorithm>
+#include <cmath>
+
+#include "fathom/render/FrameSetup.h"
+#include "fathom/render/TileSampling.h"
+#include "fathom/render/VolumeRay.h"
+
+namespace fathom::raycast {
+
+// Internal linkage, as for everything only RayTracer.cpp includes (RayMarch.h says why).
+namespace {
+
+constexpr float kOpaque = 0.99f;
+
+template <Mode mode, int fixedChannels>
+class FrontToBack {
+  static_assert(mode == Mode::Dvr || mode == Mode::Boundary);
+
+ public:
+  static constexpr bool kSkipsEmptySpace = mode == Mode::Dvr;
+  static constexpr bool kKeepsVerdicts = mode == Mode::Dvr;
+  static constexpr bool kResumesInside = false;
+
+  FrontToBack(const FrameSetup& frame, const VolumeRay& ray) : frame_(frame), ray_(ray) {
+    for (int c = 0; c < channels(); ++c) {
+      lookups_[c] = frame_.tables[c]->lookupView();
+      havePreviousDepth_[c] = false;
+    }
+  }
+
+  // One channel (the common case) is a compile-time constant, so per-channel state stays in registers.
+  int channels() const { return fixedChannels > 0 ? fixedChannels : frame_.channelCount; }
+  bool wantsGradients(int c) const { return mode == Mode::Boundary || frame_.lighting[c].enabled; }
+  bool unaffectedBy(int c, float low, float high) const { return !frame_.tables[c]->anyOpacity(low, high); }
+
+  // Every value in skipped regions has one cumulative depth (no surface interval lies in their
+  // ranges, and successive regions share their face voxels): the step from the last sample into
+  // them is composited here, at the tile ranges' `low`. True when the ray is now opaque.
+  bool crossSkipped(const float* low) {
+    if constexpr (mode == Mode::Dvr) {
+      for (int c = 0; c < channels(); ++c)
+        if (lookups_[c].depths) {
+          const float depth = lookups_[c].depths[lookups_[c].index(low[c])];
+          if (havePreviousDepth_[c]) {
+            // Composited now, in the last sample's color: the crossing lies between it and the
+            // skipped region.
+            const float a = 1 - std::exp(-std::fabs(depth - previousDepth_[c]));
+            for (int i = 0; i < 3; ++i) color_[i] += (1 - alpha_) * a * previousColor_[c][i];
+            alpha_ += (1 - alpha_) * a;
+          }
+          previousDepth_[c] = depth;
+          havePreviousDepth_[c] = true;
+        }
+      if (alpha_ >= kOpaque) return true;
+    }
+    return false;
+  }
+
+  // True when the ray is opaque.
+  bool sample(const TileData& tile, const TilePoint& at, float) {
+    float sampleColor[3] = {0, 0, 0}, transmittance = 1, weight = 0;
+    for (int c = 0; c < channels(); ++c) {
+      const int index = lookups_[c].index(tileSample(tile.values[c], at));
+      const ColorTable::Entry& entry = lookups_[c].entries[index];
+      float g[3];
+      float a;
+      if constexpr (mode == Mode::Dvr)
+        a = tableOpacity(c, index, entry);
+      else
+        a = gradientOpacity(c, tile, at, g);
+      if (a <= 0.f) continue;
+      float rgb[3] = {entry.r, entry.g, entry.b};
+      if (frame_.lighting[c].enabled) {
+        if constexpr (mode == Mode::Dvr) tileGradient(tile.gradients[c], at, g);
+        shade(rgb, g, ray_.towardsEye, frame_.lighting[c]);
+      }
+      if constexpr (mode == Mode::Dvr)
+        if (lookups_[c].depths)
+          for (int i = 0; i < 3; ++i) previousColor_[c][i] = rgb[i];
+      transmittance *= 1 - a;
+      weight += a;
+      for (int i = 0; i < 3; ++i) sampleColor[i] += a * rgb[i];
+    }
+    return composite(sampleColor, transmittance, weight);
+  }
+
+  // Premultiplied color and opacity.
+  void finish(float out[4], int64_t) const { out[0] = color_[0], out[1] = color_[1], out[2] = color_[2], out[3] = alpha_; }
+
+ private:
+  // dvr: the table's opacity, raised by the depth of the surface layers crossed since the last
+  // sample.
+  float tableOpacity(int c, int index, const ColorTable::Entry& entry) {
+    float a = entry.a;
+    if (lookups_[c].depths) {
+      const float depth = lookups_[c].depths[index];
+      if (!havePreviousDepth_[c]) previousDepth_[c] = depth, havePreviousDepth_[c] = true;
+      const float crossed = std::fabs(depth - previousDepth_[c]);
+      previousDepth_[c] = depth;
+      previousColor_[c][0] = entry.r, previousColor_[c][1] = entry.g, previousColor_[c][2] = entry.b;  // shaded later
+      if (crossed > 0.f) a = 1 - (1 - a) * std::exp(-crossed);
+    }
+    return a;
+  }
+
+  // boundary: the opacity of the gradient magnitude (0 below the threshold); leaves the gradient in g.
+  float gradientOpacity(int c, const TileData& tile, const TilePoint& at, float g[3]) const {
+    tileGradient(tile.gradients[c], at, g);
+    float magnitude = std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
+    if (frame_.gradientThreshold && magnitude < *frame_.gradientThreshold) return 0;
+    float base = std::min(magnitude * frame_.boundaryScale[c], 1.f) * frame_.opacityScale[c];
+    base = std::min(base, 1.f);
+    return frame_.correctedOpacity[size_t(base * float(FrameSetup::kOpacitySteps - 1) + 0.5f)];
+  }
+
+  // Composites the channels' combined sample behind what the ray holds; true when it is opaque.
+  bool composite(const float sampleColor[3], float transmittance, float weight) {
+    if (weight <= 0) return false;
+    const float sampleAlpha = 1 - transmittance;
+    // One channel: sampleAlpha == weight, so no division.
+    float scale = fixedChannels == 1 ? 1 - alpha_ : (1 - alpha_) * sampleAlpha / weight;
+    for (int i = 0; i < 3; ++i) color_[i] += scale * sampleColor[i];
+    alpha_ += (1 - alpha_) * sampleAlpha;
+    return alpha_ >= kOpaque;
+  }
+
+  const FrameSetup& frame_;
+  const VolumeRay& ray_;
+  float color_[3] = {0, 0, 0}, alpha_ = 0;
+  ColorTable::Lookup lookups_[kMaxChannels];
+  // Surface layers: the cumulative depth at the last sample, and its color as composited.
+  float previousDepth_[kMaxChannels], previousColor_[kMaxChannels][3];
+  bool havePreviousDepth_[kMaxChannels];
+};
+
+}  // namespace
+}  // namespace fathom::raycast
