@@ -12,11 +12,12 @@
 #include "fathom/ops/OperationRegistry.h"
 #include "fathom/pipeline/CostModel.h"
 #include "fathom/pipeline/LazyField.h"
-#include "fathom/pipeline/TaskIsolation.h"
 
 namespace fathom {
 
 namespace {
+
+constexpr const char* kSuperseded = "the evaluation was superseded by a newer request";
 
 uint64_t hashBytes(uint64_t hash, std::string_view bytes) {
   // FNV-1a, then a final avalanche so nearby inputs land far apart.
@@ -187,7 +188,7 @@ void Evaluation::plan(const EvaluationRequest& request) {
   std::vector<PointwiseStep> pending;
   size_t nextGroup = 0;
   for (size_t position = 0; position < chain_.size(); ++position) {
-    token_.check();
+    token_.check(kSuperseded);
     ChainStep& step = chain_[position];
     StepPlan& entry = plan_[size_t(step.step)];
     if (nextGroup < groups.size() && groups[nextGroup].first == position) {
@@ -280,7 +281,7 @@ std::vector<float> Evaluation::evaluateWholeSoFar(const std::vector<PointwiseSte
 
 std::shared_ptr<const std::vector<float>> Evaluation::reconstruct(size_t first, size_t last, const float* input) const {
   std::shared_ptr<const std::vector<float>> result;
-  detail::runIsolated([&] { result = reconstructIsolated(first, last, input); });
+  runIsolated([&] { result = reconstructIsolated(first, last, input); });
   return result;
 }
 
@@ -291,7 +292,7 @@ std::shared_ptr<const std::vector<float>> Evaluation::reconstructIsolated(size_t
   std::shared_ptr<std::vector<float>> owned;
   const float* current = input;
   for (size_t position = first; position <= last; ++position) {
-    token_.check();
+    token_.check(kSuperseded);
     const ChainStep& step = chain_[position];
     auto counters = engine_->counters(step.key);
     OperationPtr op = step.op;
@@ -374,7 +375,7 @@ void Evaluation::fetch(size_t stageIndex, const Box& region, float* out, const s
     }
     std::unique_lock lock(entry->mutex);
     if (!entry->valid.contains(need)) {
-      token_.check();
+      token_.check(kSuperseded);
       stage.counters->cacheMisses.fetch_add(1, std::memory_order_relaxed);
       // Compute what this request needs, what the entry already had (so `valid` stays one box),
       // and what the rest of the request (the hint) will need of this brick.
@@ -382,9 +383,9 @@ void Evaluation::fetch(size_t stageIndex, const Box& region, float* out, const s
       // When the entry grows along one axis only (slabs streaming through), compute just the new
       // part; otherwise recompute the whole target (the values are the same, only time is lost).
       Box missing = missingPart(entry->valid, target);
-      // Isolated (TaskIsolation.h): this thread holds the entry's lock while it waits inside the
+      // Isolated (core/Parallel.h): this thread holds the entry's lock while it waits inside the
       // computation, and the entry must never be marked valid after a cut-short computation.
-      detail::runIsolated([&] {
+      runIsolated([&] {
         if (missing == entry->box) {
           computeStage(stageIndex, missing, entry->values, hints);
         } else {
@@ -431,10 +432,10 @@ void Evaluation::evaluate(const Box& region, std::span<float> out, const Box& hi
     throw ParameterError("evaluation buffer holds " + std::to_string(out.size()) + " values, the region " +
                          std::to_string(region.voxelCount()));
   if (region.empty()) return;
-  token_.check();
+  token_.check(kSuperseded);
   // The whole request runs as its own task tree, so a caller's cancelled task group cannot cut it
-  // short silently (TaskIsolation.h): it completes or throws.
-  detail::runIsolated([&] { evaluateIsolated(region, out, hint); });
+  // short silently (core/Parallel.h): it completes or throws.
+  runIsolated([&] { evaluateIsolated(region, out, hint); });
 }
 
 void Evaluation::evaluateIsolated(const Box& region, std::span<float> out, const Box& hint) const {
