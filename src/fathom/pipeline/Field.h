@@ -26,8 +26,6 @@ class Field {
   // Whether the brick with index `brick` (in brick units) has been computed.
   virtual bool isComputed(Index3 brick) const = 0;
   virtual std::span<const float> values() const = 0;
-  // Value range of the whole field if known without computing it (for colormaps); false otherwise.
-  virtual bool knownRange(float& minimum, float& maximum) const { return false; }
   // A conservative value range over `region` without computing anything (what lets the renderer
   // skip space it can prove empty before it is computed); false when none is known.
   virtual bool bound(const Box& region, float& minimum, float& maximum) const { return false; }

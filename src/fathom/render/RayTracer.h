@@ -5,7 +5,7 @@
 
 #include "fathom/core/CancelToken.h"
 #include "fathom/render/FrameSetup.h"
-#include "fathom/render/Image.h"
+#include "fathom/image/Image.h"
 
 namespace fathom::raycast {
 

@@ -84,13 +84,10 @@ std::array<double, 2> VolumeRenderer::colorRange(int index) {
   Channel& channel = *channels_.at(size_t(index));
   std::call_once(channel.rangeOnce, [&] {
     const ColoringSettings& coloring = channel.input.coloring;
-    float low, high;
     if (coloring.range) {
       channel.range = *coloring.range;
     } else if (channel.input.fallbackRange) {
       channel.range = channel.input.fallbackRange;
-    } else if (channel.input.field->knownRange(low, high)) {
-      channel.range = std::array<double, 2>{low, high};
     } else {
       channel.range = finiteRange(*channel.input.field);
     }
