@@ -125,3 +125,26 @@ TEST(EqualizeOp, ComputeBeforePrepareIsAnError) {
 }
 
 }  // namespace fathom
+
+namespace fathom {
+namespace {
+
+// Parameters at the edge of their ranges must not turn a volume into NaN: a sigma whose square
+// underflows is the identity, and so is a conductance so small that nothing flows (to within
+// diffusion's exp approximation, whose smallest result is about 1e-38).
+TEST(VanishingParameters, LeaveTheVolumeAsItIs) {
+  Volume volume = test::makeVolume({12, 10, 8}, [](int64_t x, int64_t y, int64_t z) { return double((x * 7 + y * 3 + z) % 11); });
+  for (const auto& [name, params] : std::vector<std::pair<std::string, ParamMap>>{
+           {"gaussian", {{"sigma", 1e-300}}},
+           {"diffusion", {{"conductance", 1e-300}}},
+           {"diffusion", {{"conductance", 1e-30}, {"function", std::string("quadratic")}}}}) {
+    auto op = test::makeOp(name, params, volume);
+    std::vector<float> result = test::computeWhole(*op, volume);
+    std::span<const float> input = volume.channel(0);
+    for (size_t index = 0; index < result.size(); ++index)
+      ASSERT_NEAR(result[index], input[index], 1e-30) << name << " at " << index;
+  }
+}
+
+}  // namespace
+}  // namespace fathom

@@ -1,6 +1,7 @@
 #include "fathom/ops/Diffusion.h"
 
 #include <algorithm>
+#include <limits>
 #include <cstdint>
 #include <cmath>
 #include <vector>
@@ -33,7 +34,10 @@ const OperationInfo& Diffusion::describe() {
 Diffusion::Diffusion(ParamSet params, const SourceInfo&)
     : iterations_(params.integer("iterations")),
       dt_(float(params.number("dt"))),
-      inverseConductanceSquared_(float(1.0 / (params.number("conductance") * params.number("conductance")))),
+      // At most FLT_MAX: a vanishing conductance (1e-30) made it infinite, and a flat region's
+      // 0 * inf a NaN that spread through the volume; FLT_MAX stops all flow, as the limit does.
+      inverseConductanceSquared_(float(std::min(1.0 / (params.number("conductance") * params.number("conductance")),
+                                                double(std::numeric_limits<float>::max())))),
       exponential_(params.choice("function") == "exp") {
   params_ = std::move(params);
 }

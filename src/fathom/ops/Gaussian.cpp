@@ -57,7 +57,10 @@ Gaussian::Gaussian(ParamSet params, const SourceInfo& source) {
     radius_[axis] = reach;
     std::vector<double> weights(size_t(2 * reach + 1));
     double sum = 0;
-    for (int64_t d = -reach; d <= reach; ++d) sum += weights[size_t(d + reach)] = std::exp(-0.5 * double(d * d) / (sigma * sigma));
+    // The center's weight is exp(-0) = 1 for every sigma; written out, because for a sigma whose
+    // square underflows (1e-300) the formula gives 0/0 = NaN and the whole output would be NaN.
+    for (int64_t d = -reach; d <= reach; ++d)
+      sum += weights[size_t(d + reach)] = d == 0 ? 1.0 : std::exp(-0.5 * double(d * d) / (sigma * sigma));
     auto& target = weights_[size_t(axis)];
     target.resize(weights.size());
     for (size_t index = 0; index < weights.size(); ++index) target[index] = float(weights[index] / sum);

@@ -25,10 +25,12 @@ class ColorTable {
   double low() const { return low_; }
   double high() const { return high_; }
   std::span<const Entry> entries() const { return entries_; }
-  // Nearest entry for an intensity, clamped at the ends; written to compile branch-free.
+  // Nearest entry for an intensity, clamped at the ends; written to compile branch-free. NaN
+  // takes the low end, as the background does: std::max(0, NaN) is 0 (the comparison with NaN is
+  // false), where std::max(NaN, 0) would keep the NaN and make it an index out of the table.
   int indexOf(float value) const {
     float position = value * scale_ + offset_;
-    position = std::min(std::max(position, 0.f), float(kSize - 1));  // minss/maxss: no branches
+    position = std::min(std::max(0.f, position), float(kSize - 1));  // minss/maxss: no branches
     return int(position + 0.5f);
   }
   const Entry& lookup(float value) const { return entries_[size_t(indexOf(value))]; }
@@ -45,7 +47,7 @@ class ColorTable {
     const float* depths;  // cumulative surface depths; nullptr without surface layers
     float scale, offset;
     int index(float value) const {
-      float position = std::min(std::max(value * scale + offset, 0.f), float(kSize - 1));
+      float position = std::min(std::max(0.f, value * scale + offset), float(kSize - 1));  // NaN: 0, as indexOf
       return int(position + 0.5f);
     }
     const Entry& operator()(float value) const { return entries[index(value)]; }

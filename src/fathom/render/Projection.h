@@ -59,18 +59,24 @@ class Projection {
     return false;
   }
 
-  // The sum of the channels' colors at their projected values; nothing without a sample.
+  // The sum of the channels' colors at their projected values; nothing without a sample. A mip
+  // or minip whose samples were all NaN (missing data: the comparisons skip it) still holds its
+  // starting infinity and shows nothing, as a ray that misses the volume.
   void finish(float out[4], int64_t samples) const {
     if (samples == 0) return;
+    bool any = false;
     for (int c = 0; c < channels(); ++c) {
       const ColorTable& table = *frame_.rawTables[c];
       float value = best_[c];
+      if constexpr (mode == Mode::Mip) if (value == -std::numeric_limits<float>::infinity()) continue;
+      if constexpr (mode == Mode::Minip) if (value == std::numeric_limits<float>::infinity()) continue;
+      any = true;
       if constexpr (mode == Mode::Average) value = sum_[c] / float(samples);
       if constexpr (mode == Mode::AttenuatedMip) value = float(table.low() + double(value) * (table.high() - table.low()));
       const ColorTable::Entry& entry = table.lookup(value);
       out[0] += entry.r, out[1] += entry.g, out[2] += entry.b;
     }
-    out[3] = 1;
+    if (any) out[3] = 1;
   }
 
  private:
