@@ -2,6 +2,7 @@
 // never crash, hang or allocate what the header claims without checking.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 
 #include "IoTestSupport.h"
@@ -176,6 +177,36 @@ TEST(BadInput, FolderOfMixedDicomSeries) {
   ReadOptions options;
   options.series = uid;
   EXPECT_EQ(readVolume(folder, options).dims(), (Index3{512, 512, 2}));
+}
+
+}  // namespace
+}  // namespace fathom
+
+namespace fathom {
+namespace {
+
+// Spacings no renderer can use (denormal, infinite, 1e300, or a million times apart) are refused
+// by every reader with the file's name; tiny but real ones (0.1 µm in metres) are kept.
+TEST(BadGeometry, UnusableSpacingsAreRefusedNamingTheFile) {
+  auto directory = test::temporaryDirectory("bad-spacing");
+  const auto path = directory / "cube.raw";
+  { std::ofstream(path, std::ios::binary) << std::string(4 * 4 * 4, '\x07'); }
+  auto read = [&](Vec3 spacing) {
+    ReadOptions options;
+    options.rawDims = Index3{4, 4, 4};
+    options.rawType = VoxelType::U8;
+    options.rawSpacing = spacing;
+    return readVolume(path, options);
+  };
+  for (Vec3 spacing : {Vec3{1e-310, 1, 1}, Vec3{1e300, 1, 1}, Vec3{1, 1, INFINITY}, Vec3{1, 1, NAN}, Vec3{1e-4, 1, 1e3}}) {
+    try {
+      read(spacing);
+      ADD_FAILURE() << "accepted spacing " << spacing.x << "," << spacing.y << "," << spacing.z;
+    } catch (const Error& error) {  // InputError, or the raw reader's own ParameterError for NaN
+      EXPECT_NE(std::string(error.what()).find("cube.raw"), std::string::npos) << error.what();
+    }
+  }
+  EXPECT_NO_THROW(read(Vec3{1e-7, 1e-7, 3e-7}));
 }
 
 }  // namespace

@@ -12,6 +12,11 @@ std::vector<double> smoothGaussian(std::span<const double> signal, double sigmaB
   if (!std::isfinite(sigmaBins) || sigmaBins < 0)
     throw ParameterError("histogram smoothing: sigma must be a finite number >= 0 bins (got " +
                          std::to_string(sigmaBins) + ")");
+  // Wider than the histogram itself smooths nothing away that a narrower kernel would keep, and
+  // its kernel (8 sigma long) would be allocated and walked for every bin.
+  if (sigmaBins > double(std::max<size_t>(signal.size(), 1)))
+    throw ParameterError("histogram smoothing: sigma " + std::to_string(int64_t(sigmaBins)) + " bins is wider than the " +
+                         std::to_string(signal.size()) + "-bin histogram");
   std::vector<double> result(signal.begin(), signal.end());
   if (sigmaBins == 0 || signal.empty()) return result;
   const int radius = int(std::ceil(4 * sigmaBins));

@@ -3,6 +3,8 @@
 // still reads). Which formats exist and how each is recognized is FormatRegistry's.
 #include "fathom/io/VolumeIO.h"
 
+#include <cmath>
+#include <cstdio>
 #include <fnmatch.h>
 
 #include <algorithm>
@@ -94,7 +96,37 @@ Volume readFile(const std::filesystem::path& path, const ReadOptions& options) {
 
 }  // namespace
 
-Volume readVolume(const std::filesystem::path& path, const ReadOptions& options) {
+namespace {
+
+// Whatever the format, a geometry the renderer and the physical-unit operations can use: finite
+// spacings within 1e-12..1e12 (denormal, infinite or 1e300 spacings crashed the ray caster) and
+// no more than a million times apart, a finite origin and finite direction cosines.
+std::string shortNumber(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", value);
+  return text;
+}
+
+void checkGeometry(const Volume& volume, const std::string& source) {
+  const Grid& grid = volume.grid();
+  double smallest = INFINITY, largest = 0;
+  for (int axis = 0; axis < 3; ++axis) {
+    const double spacing = grid.spacing[axis];
+    if (!std::isfinite(spacing) || spacing < 1e-12 || spacing > 1e12)
+      throw InputError(source + ": voxel spacing " + shortNumber(spacing) + " along axis " + std::to_string(axis) +
+                       " is not usable (it must be finite, within 1e-12..1e12)");
+    smallest = std::min(smallest, spacing), largest = std::max(largest, spacing);
+  }
+  if (largest > 1e6 * smallest)
+    throw InputError(source + ": voxel spacings " + shortNumber(smallest) + " and " + shortNumber(largest) +
+                     " are more than a million times apart");
+  for (int axis = 0; axis < 3; ++axis)
+    if (!std::isfinite(grid.origin[axis])) throw InputError(source + ": the origin is not finite");
+  for (double cosine : grid.direction)
+    if (!std::isfinite(cosine)) throw InputError(source + ": the direction cosines are not finite");
+}
+
+Volume readAny(const std::filesystem::path& path, const ReadOptions& options) {
   std::error_code error;
   if (std::filesystem::is_directory(path, error)) return readMany(listFiles(path, ""), path.string(), options);
   if (!std::filesystem::exists(path, error) && hasWildcard(path.filename().string())) {
@@ -104,6 +136,14 @@ Volume readVolume(const std::filesystem::path& path, const ReadOptions& options)
     return readMany(files, path.string(), options);
   }
   return readFile(path, options);
+}
+
+}  // namespace
+
+Volume readVolume(const std::filesystem::path& path, const ReadOptions& options) {
+  Volume volume = readAny(path, options);
+  checkGeometry(volume, path.string());
+  return volume;
 }
 
 void writeVolume(const Volume& volume, const std::filesystem::path& path, const WriteOptions& options) {
