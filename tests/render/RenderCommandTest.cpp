@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <fstream>
 
 #include <nlohmann/json.hpp>
 
@@ -118,6 +119,22 @@ TEST(RenderCommand, FlagsTakeTheDocumentsRanges) {
     EXPECT_EQ(err.rfind("fathom: " + flag, 0), 0u) << bad << ": " << err;
     EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
   }
+}
+
+// A turntable checks every frame's name first: one existing frame stops it before anything is
+// written, and a number of frames nobody means (100000) is refused at once.
+TEST(RenderCommand, TurntableWritesAllFramesOrNone) {
+  auto directory = test::temporaryDirectory("render-turntable-none");
+  auto input = writeBall(directory);
+  const std::string command = "render '" + input.string() + "' -o '" + (directory / "spin.png").string() + "' --size 8x8";
+  { std::ofstream(directory / "spin_002.png") << "mine"; }
+  std::string err;
+  EXPECT_EQ(test::runFathom(command + " --turntable 3", nullptr, &err), 2);
+  EXPECT_NE(err.find("spin_002.png"), std::string::npos) << err;
+  EXPECT_FALSE(std::filesystem::exists(directory / "spin_000.png"));
+  EXPECT_FALSE(std::filesystem::exists(directory / "spin_001.png"));
+  EXPECT_EQ(test::runFathom(command + " --turntable 100000", nullptr, &err), 2);
+  EXPECT_FALSE(std::filesystem::exists(directory / "spin_000.png"));
 }
 
 TEST(SliceCommand, KeepsThePhysicalAspectRatio) {

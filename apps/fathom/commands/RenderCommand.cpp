@@ -55,7 +55,10 @@ int runRender(const RenderArgs& args) {
   for (const auto& text : args.steps) tf.steps.push_back(parseStepArgument(text));
   std::filesystem::path output = args.output;
   checkImageExtension(output);
+  // Every frame's name is checked before the first is rendered, so a turntable never stops
+  // half-way at an existing frame and leaves the frames before it.
   if (args.turntable == 0) checkWritable(output, args.force);
+  for (int frame = 0; frame < args.turntable; ++frame) checkWritable(framePath(output, frame), args.force);
   auto volume = std::make_shared<const Volume>(readVolume(args.input.path, args.input.readOptions()));
   double readSeconds = secondsSince(start);
 
@@ -148,8 +151,8 @@ void addRenderCommand(CLI::App& app, Action& action) {
   args->renderFlags = std::make_unique<SettingFlags<RenderSettings>>(*command, renderSettingsTable());
   args->coloringFlags = std::make_unique<SettingFlags<ColoringSettings>>(*command, coloringSettingsTable());
   command->add_option("--channel", args->channel, "render only this channel (default: all, composited)");
-  command->add_option("--turntable", args->turntable, "write N frames around the volume (OUT_000.png ...)")
-      ->check(CLI::NonNegativeNumber);
+  command->add_option("--turntable", args->turntable, "write N frames around the volume (OUT_000.png ...), at most 3600")
+      ->check(CLI::Range(0, 3600));
   command->add_option("--jpeg-quality", args->jpegQuality, "JPEG quality 1..100 (default 90)")->check(CLI::Range(1, 100));
   command->add_flag("--preview", args->preview,
                     "render the preview level: the volume downsampled (2x for 256^3), the chain's voxel lengths scaled");
