@@ -1,11 +1,20 @@
 // The `fathom` command. Exit status: 0 success, 1 internal error, 2 bad input or usage.
 #include <cstdio>
 #include <iostream>
+#include <string>
 
 #include "commands/Commands.h"
 #include "commands/CommandLine.h"
 #include "fathom/core/Error.h"
 #include "fathom/core/Parallel.h"
+
+namespace {
+// One line per error, whatever a file name holds: a newline in a name would split the message.
+std::string oneLine(std::string text) {
+  for (size_t at = text.find('\n'); at != std::string::npos; at = text.find('\n', at + 2)) text.replace(at, 1, "\\n");
+  return text;
+}
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace fathom;
@@ -44,25 +53,25 @@ int main(int argc, char** argv) {
   try {
     return action ? action() : 2;
   } catch (const CancelledError& error) {
-    std::cerr << "fathom: cancelled: " << error.what() << "\n";
+    std::cerr << "fathom: cancelled: " << oneLine(error.what()) << "\n";
     return 130;
   } catch (const InputError& error) {
-    std::cerr << "fathom: " << error.what() << "\n";
+    std::cerr << "fathom: " << oneLine(error.what()) << "\n";
     return 2;
   } catch (const ParameterError& error) {
-    std::cerr << "fathom: " << error.what() << "\n";
+    std::cerr << "fathom: " << oneLine(error.what()) << "\n";
     return 2;
   } catch (const IoError& error) {
-    std::cerr << "fathom: " << error.what() << "\n";
+    std::cerr << "fathom: " << oneLine(error.what()) << "\n";
     return 2;
   } catch (const OutOfMemoryError& error) {
-    std::cerr << "fathom: " << error.what() << "\n";
+    std::cerr << "fathom: " << oneLine(error.what()) << "\n";
     return 2;
   } catch (const std::bad_alloc&) {
     std::cerr << "fathom: out of memory\n";
     return 2;
   } catch (const std::exception& error) {
-    std::cerr << "fathom: internal error: " << error.what() << "\n";
+    std::cerr << "fathom: internal error: " << oneLine(error.what()) << "\n";
     return 1;
   }
 }

@@ -71,3 +71,35 @@ TEST(BadDocumentCli, ImageNamesFathomCannotWriteAreRefusedBeforeRendering) {
 
 }  // namespace
 }  // namespace fathom
+
+namespace fathom {
+namespace {
+
+// Outputs that must never be written: the input itself (even with --force), a folder, a device
+// (--force replaced /dev nodes with files); and messages that stay one line whatever the name.
+TEST(BadOutputCli, NothingTheUserHasIsReplaced) {
+  Workspace space;
+  const std::string apply = "apply " + quoted(space.volume) + " --step median -o ";
+  const auto before = std::filesystem::file_size(space.volume);
+  expectRefused(apply + quoted(space.volume) + " --force", "in.nrrd", "is the input file");
+  EXPECT_EQ(std::filesystem::file_size(space.volume), before);
+  std::filesystem::create_directory(space.directory / "folder.nrrd");
+  expectRefused(apply + quoted(space.directory / "folder.nrrd") + " --force", "folder.nrrd", "is a folder");
+  expectRefused(apply + "/dev/null --force", "/dev/null", "not a regular file");
+  EXPECT_TRUE(std::filesystem::is_character_file("/dev/null"));
+}
+
+TEST(BadOutputCli, MessagesStayOneLine) {
+  Workspace space;
+  const auto odd = space.write("two\nlines.nrrd", "not a volume");
+  std::string err;
+  EXPECT_EQ(test::runFathom("info " + quoted(odd), nullptr, &err), 2);
+  EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+  EXPECT_NE(err.find("two\\nlines.nrrd"), std::string::npos) << err;
+  std::filesystem::create_symlink("loop-b", space.directory / "loop-a");
+  std::filesystem::create_symlink("loop-a", space.directory / "loop-b");
+  expectRefused("info " + quoted(space.directory / "loop-a"), "loop-a", "symbolic links");
+}
+
+}  // namespace
+}  // namespace fathom

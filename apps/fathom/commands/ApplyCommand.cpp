@@ -63,6 +63,7 @@ int runApply(const ApplyArgs& args) {
   if (args.transferFunction.empty() && args.steps.empty())
     throw ParameterError("apply: give the chain with --step NAME[:key=value,...] (repeatable) or --tf FILE.json");
   checkWritable(args.output, args.force);
+  checkNotInput(args.output, args.input.path);
 
   auto volume = std::make_shared<const Volume>(readVolume(args.input.path, args.input.readOptions()));
   ApplyOptions options;

@@ -12,6 +12,9 @@ namespace fathom {
 uint64_t fileSizeOf(const std::filesystem::path& path) {
   std::error_code error;
   auto status = std::filesystem::status(path, error);
+  // The system's own words where it has them: a symlink loop is "too many levels of symbolic
+  // links", not a missing file.
+  if (error && error != std::errc::no_such_file_or_directory) throw IoError(path.string() + ": " + error.message());
   if (error || !std::filesystem::exists(status)) throw IoError(path.string() + ": no such file");
   if (std::filesystem::is_directory(status)) throw IoError(path.string() + ": is a folder, expected a file");
   uint64_t size = std::filesystem::file_size(path, error);

@@ -10,12 +10,26 @@ namespace fathom {
 
 void checkWritable(const std::filesystem::path& path, bool overwrite) {
   std::error_code error;
-  if (std::filesystem::exists(path, error) && !overwrite)
-    throw IoError(path.string() + ": file exists (use --force to replace it)");
-  if (std::filesystem::is_directory(path, error)) throw IoError(path.string() + ": is a directory");
+  // What is there decides the message: a folder or a device is never replaced, even with
+  // --force (a device node would become a file); a file only with --force.
+  const auto status = std::filesystem::symlink_status(path, error);
+  if (std::filesystem::is_directory(std::filesystem::status(path, error)))
+    throw IoError(path.string() + ": is a folder; give a file name to write");
+  if (std::filesystem::exists(status)) {
+    const auto target = std::filesystem::status(path, error);
+    if (std::filesystem::exists(target) && !std::filesystem::is_regular_file(target))
+      throw IoError(path.string() + ": is not a regular file (a device, FIFO or socket); fathom replaces only files");
+    if (!overwrite) throw IoError(path.string() + ": file exists (use --force to replace it)");
+  }
   auto parent = path.parent_path();
   if (!parent.empty() && !std::filesystem::is_directory(parent, error))
     throw IoError(path.string() + ": folder " + parent.string() + " does not exist");
+}
+
+void checkNotInput(const std::filesystem::path& output, const std::filesystem::path& input) {
+  std::error_code error;
+  if (std::filesystem::exists(output, error) && std::filesystem::equivalent(output, input, error))
+    throw IoError(output.string() + ": is the input file; write the result under another name");
 }
 
 void writeAtomically(const std::filesystem::path& path, bool overwrite,

@@ -10,6 +10,8 @@ namespace fathom {
 
 // Throws IoError if `path` exists and !overwrite, or its folder does not exist.
 void checkWritable(const std::filesystem::path& path, bool overwrite);
+// Refuses to write over the file being read (IoError), with or without --force.
+void checkNotInput(const std::filesystem::path& output, const std::filesystem::path& input);
 
 // Calls write(temporaryPath), then renames it to `path`. On any exception the temporary file is
 // removed and the exception propagates.
