@@ -211,3 +211,28 @@ TEST(BadGeometry, UnusableSpacingsAreRefusedNamingTheFile) {
 
 }  // namespace
 }  // namespace fathom
+
+namespace fathom {
+namespace {
+
+// A flipped bit inside compressed data that still decodes must be found by the stream's checksum
+// (it was read as other values once the expected bytes had come out), and a stream cut before its
+// checksum is truncated. Incompressible data makes deflate store it, so the flipped byte changes
+// one value and nothing else.
+TEST(CompressedChecksums, AFlippedBitOrAMissingTrailerIsRefused) {
+  std::vector<uint8_t> data(5000);
+  uint32_t state = 12345;
+  for (uint8_t& byte : data) byte = uint8_t((state = state * 1664525u + 1013904223u) >> 24);
+  for (bool gzip : {true, false}) {
+    std::vector<uint8_t> packed = gzip ? gzipBytes(data, "test") : zlibBytes(data, "test");
+    EXPECT_EQ(inflateBytes(packed, data.size(), true, "intact"), data);
+    std::vector<uint8_t> flipped = packed;
+    flipped[packed.size() / 2] ^= 0x04;
+    EXPECT_THROW(inflateBytes(flipped, data.size(), true, "flipped"), InputError) << (gzip ? "gzip" : "zlib");
+    std::vector<uint8_t> cut(packed.begin(), packed.end() - 4);
+    EXPECT_THROW(inflateBytes(cut, data.size(), true, "cut"), InputError) << (gzip ? "gzip" : "zlib");
+  }
+}
+
+}  // namespace
+}  // namespace fathom

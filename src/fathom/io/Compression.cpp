@@ -25,6 +25,32 @@ uint64_t initialCapacity(uint64_t compressedBytes, uint64_t maxBytes) {
   return std::min<uint64_t>(maxBytes, std::max<uint64_t>(uint64_t(1) << 16, compressedBytes * 8));
 }
 
+// The output is complete, but a stream's checksum (gzip's CRC-32, zlib's Adler-32) follows its
+// data: inflate on to the end of the stream, so that a flipped bit is found (zlib checks the sum
+// when it reaches it) instead of read as other values. Bytes past the expected output are only
+// decompressed to get there, at most 64 MiB of them; a stream longer than that is not checked.
+void verifyTrailer(z_stream& stream, std::span<const uint8_t> compressed, uint64_t consumed, const std::string& what) {
+  std::vector<uint8_t> scratch(1 << 16);
+  uint64_t extra = 0;
+  while (extra < (uint64_t(64) << 20)) {
+    if (stream.avail_in == 0) {
+      if (consumed >= compressed.size())
+        throw InputError(what + ": compressed data is truncated (its end and checksum are missing)");
+      uint64_t take = std::min<uint64_t>(kChunk, compressed.size() - consumed);
+      stream.next_in = const_cast<Bytef*>(compressed.data() + consumed);
+      stream.avail_in = unsigned(take);
+      consumed += take;
+    }
+    stream.next_out = scratch.data();
+    stream.avail_out = unsigned(scratch.size());
+    int status = inflate(&stream, Z_NO_FLUSH);
+    extra += scratch.size() - stream.avail_out;
+    if (status == Z_STREAM_END) return;
+    if (status != Z_OK && status != Z_BUF_ERROR)
+      throw InputError(what + ": corrupt compressed data (" + std::string(stream.msg ? stream.msg : "checksum mismatch") + ")");
+  }
+}
+
 }  // namespace
 
 bool looksGzipped(std::span<const uint8_t> bytes) {
@@ -70,6 +96,14 @@ std::vector<uint8_t> inflateBytes(std::span<const uint8_t> compressed, uint64_t 
       std::string message = stream.msg ? stream.msg : "error " + std::to_string(status);
       inflateEnd(&stream);
       throw InputError(what + ": corrupt compressed data (" + message + ")");
+    }
+  }
+  if (status != Z_STREAM_END && produced == maxBytes) {
+    try {
+      verifyTrailer(stream, compressed, consumed, what);
+    } catch (...) {
+      inflateEnd(&stream);
+      throw;
     }
   }
   inflateEnd(&stream);
