@@ -236,3 +236,45 @@ TEST(CompressedChecksums, AFlippedBitOrAMissingTrailerIsRefused) {
 
 }  // namespace
 }  // namespace fathom
+
+namespace fathom {
+namespace {
+
+// A real series damaged the ways users' folders are: a slice cut short by a few bytes (GDCM
+// zero-filled the rest, and the size check counted the header), an empty .dcm among the slices
+// (skipped, the spacing doubled), a slice copied twice (stacked at one position).
+TEST(BadDicomSeries, DamageIsRefusedNamingTheFile) {
+  FATHOM_REQUIRE_SHARED(source, "tcia-mr-scout-dicom");
+  auto directory = test::temporaryDirectory("bad-dicom");
+  auto fresh = [&](const std::string& name) {
+    auto folder = directory / name;
+    std::filesystem::create_directories(folder);
+    for (const char* file : {"1-1.dcm", "1-2.dcm", "1-3.dcm"}) std::filesystem::copy_file(source / file, folder / file);
+    return folder;
+  };
+  auto expectRefused = [](const std::filesystem::path& path, const std::string& named) {
+    try {
+      readVolume(path);
+      ADD_FAILURE() << path << " was read";
+    } catch (const InputError& error) {
+      EXPECT_NE(std::string(error.what()).find(named), std::string::npos) << error.what();
+    }
+  };
+  EXPECT_EQ(readVolume(fresh("intact")).dims().z, 3);
+
+  auto cut = fresh("cut");
+  std::filesystem::resize_file(cut / "1-2.dcm", std::filesystem::file_size(cut / "1-2.dcm") - 7);
+  expectRefused(cut / "1-2.dcm", "truncated");
+  expectRefused(cut, "1-2.dcm");
+
+  auto empty = fresh("empty");
+  { std::ofstream(empty / "1-4.dcm"); }
+  expectRefused(empty, "1-4.dcm");
+
+  auto twice = fresh("twice");
+  std::filesystem::copy_file(twice / "1-2.dcm", twice / "1-2-copy.dcm");
+  expectRefused(twice, "share one position");
+}
+
+}  // namespace
+}  // namespace fathom

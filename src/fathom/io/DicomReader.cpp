@@ -78,6 +78,50 @@ bool readSliceInfo(const std::filesystem::path& path, SliceInfo& info) {
   return true;
 }
 
+// Where the pixel data's value starts in the file, 0 when no pixel data element of `expected`
+// bytes is found. GDCM fills a pixel data element cut short by the end of the file with zeros,
+// so the bytes really present are the file's size less this offset. The element is searched from
+// the end (it is the last of an image file; an icon's nested pixel data comes before it) and
+// recognized by its tag and by the length it claims, so pixel values that happen to spell the
+// tag are not taken for it.
+uint64_t pixelValueOffset(const std::filesystem::path& path, uint64_t expected) {
+  const std::vector<uint8_t> bytes = readFileBytes(path);
+  auto read32 = [&](size_t at, bool little) {
+    const uint8_t* p = bytes.data() + at;
+    return little ? uint32_t(p[0]) | uint32_t(p[1]) << 8 | uint32_t(p[2]) << 16 | uint32_t(p[3]) << 24
+                  : uint32_t(p[3]) | uint32_t(p[2]) << 8 | uint32_t(p[1]) << 16 | uint32_t(p[0]) << 24;
+  };
+  for (size_t at = bytes.size() >= 12 ? bytes.size() - 11 : 0; at-- > 0;) {
+    const bool little = bytes[at] == 0xe0 && bytes[at + 1] == 0x7f && bytes[at + 2] == 0x10 && bytes[at + 3] == 0x00;
+    const bool big = bytes[at] == 0x7f && bytes[at + 1] == 0xe0 && bytes[at + 2] == 0x00 && bytes[at + 3] == 0x10;
+    if (!little && !big) continue;
+    const bool explicitVr = bytes[at + 4] == 'O' && (bytes[at + 5] == 'B' || bytes[at + 5] == 'W');
+    const uint32_t length = explicitVr ? read32(at + 8, little) : read32(at + 4, little);
+    if (length == expected || (length & 1 && length == expected + 1)) return at + (explicitVr ? 12 : 8);
+  }
+  return 0;
+}
+
+// Slices sorted along the normal must be evenly spaced: two at one position (a duplicate file)
+// or one gap wider than the others (a missing slice) would give the stack a wrong geometry.
+void checkSliceSpacing(const std::vector<SliceInfo>& slices, const std::string& name) {
+  if (slices.size() < 2) return;
+  double smallest = INFINITY, largest = 0;
+  size_t widest = 1;
+  for (size_t index = 1; index < slices.size(); ++index) {
+    const double gap = slices[index].projection - slices[index - 1].projection;
+    if (std::abs(gap) < 1e-6)
+      throw InputError(name + ": DICOM slices " + slices[index - 1].path.filename().string() + " and " +
+                       slices[index].path.filename().string() + " share one position; the series cannot be stacked");
+    if (gap > largest) largest = gap, widest = index;
+    smallest = std::min(smallest, gap);
+  }
+  if (largest > 1.5 * smallest)
+    throw InputError(name + ": DICOM slice positions are not evenly spaced (" + std::to_string(largest) + " mm between " +
+                     slices[widest - 1].path.filename().string() + " and " + slices[widest].path.filename().string() +
+                     ", " + std::to_string(smallest) + " mm elsewhere): a slice may be missing");
+}
+
 VoxelType dicomType(const gdcm::PixelFormat& format, const std::string& file) {
   switch (format.GetScalarType()) {
     case gdcm::PixelFormat::UINT8: return VoxelType::U8;
@@ -120,6 +164,12 @@ Volume readDicomSeries(const std::vector<std::filesystem::path>& files, const st
     }
     if (!ok) {
       if (magic) throw InputError(path.string() + ": unreadable DICOM file (damaged or truncated header)");
+      // A slice file that is empty or damaged must not vanish from the series: the spacing
+      // would silently double across the gap.
+      std::string extension = path.extension().string();
+      for (char& c : extension) c = char(std::tolower(static_cast<unsigned char>(c)));
+      if (extension == ".dcm" || extension == ".dicom")
+        throw InputError(path.string() + ": not a readable DICOM file (empty or damaged), in a DICOM series");
       continue;  // not DICOM: licence files, CSVs and the like sit next to slices
     }
     bySeries[info.series].push_back(std::move(info));
@@ -159,6 +209,7 @@ Volume readDicomSeries(const std::vector<std::filesystem::path>& files, const st
   std::stable_sort(slices.begin(), slices.end(), [&](const SliceInfo& a, const SliceInfo& b) {
     return positioned ? a.projection < b.projection : a.instance < b.instance;
   });
+  if (positioned) checkSliceSpacing(slices, name);
 
   Grid grid;
   VoxelType type = VoxelType::U16;
@@ -226,7 +277,7 @@ Volume readDicomSeries(const std::vector<std::filesystem::path>& files, const st
       const gdcm::Tag pixelTag(0x7fe0, 0x0010);
       const gdcm::ByteValue* pixels = dataSet.FindDataElement(pixelTag) ? dataSet.GetDataElement(pixelTag).GetByteValue() : nullptr;
       requirePayload(pixels ? uint64_t(pixels->GetLength()) : 0, expected, file);
-      requirePayload(fileSizeOf(slices[index].path), expected, file);
+      requirePayload(fileSizeOf(slices[index].path) - pixelValueOffset(slices[index].path, expected), expected, file);
     }
     uint64_t length = image.GetBufferLength();
     requirePayload(length, expected, file);
