@@ -35,6 +35,7 @@ int main(int argc, char** argv) {
   app::addIsovaluesCommand(app, action);
   app::addAutotfCommand(app, action);
   app::addSettingsCommand(app, action);
+  app::addSchemaCommand(app, action);
 
   try {
     app.parse(argc, argv);

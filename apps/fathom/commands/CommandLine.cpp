@@ -1,5 +1,7 @@
 #include "commands/CommandLine.h"
 
+#include <memory>
+
 #include "fathom/core/Error.h"
 
 namespace fathom::app {
@@ -35,6 +37,25 @@ ReadOptions InputOptions::readOptions() const {
     options.rawChannels = channels;
   }
   return options;
+}
+
+void addCatalogCommand(CLI::App& app, std::function<int()>& action, const std::string& name, const std::string& help,
+                       CatalogPrinters printers) {
+  CLI::App* command = app.add_subcommand(name, help);
+  struct Args {
+    bool json = false, markdown = false;
+  };
+  auto args = std::make_shared<Args>();
+  auto* json = command->add_flag("--json", args->json, "print as JSON");
+  command->add_flag("--markdown", args->markdown, "print as a Markdown reference (the docs' generated tables)")->excludes(json);
+  command->callback([&action, args, printers] {
+    action = [args, printers] {
+      if (args->json) printers.json();
+      else if (args->markdown) printers.markdown();
+      else printers.text();
+      return 0;
+    };
+  });
 }
 
 }  // namespace fathom::app

@@ -2,12 +2,21 @@
 // Option groups shared by several subcommands, declared once.
 #include <CLI/CLI.hpp>
 
+#include <functional>
 #include <string>
 #include <vector>
 
 #include "fathom/io/VolumeIO.h"
 
 namespace fathom::app {
+
+// A listing subcommand (`fathom ops`, `formats`, `settings`): text by default, --json or
+// --markdown (the docs' generated reference). Each printer writes to std::cout.
+struct CatalogPrinters {
+  std::function<void()> text, json, markdown;
+};
+void addCatalogCommand(CLI::App& app, std::function<int()>& action, const std::string& name, const std::string& help,
+                       CatalogPrinters printers);
 
 // --format, and for raw files --dims X,Y,Z --type T --spacing a,b,c --endian little|big
 // --header-bytes N --channels C. Call finish() after parsing to fill ReadOptions.

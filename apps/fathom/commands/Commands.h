@@ -20,5 +20,6 @@ void addHistogramCommand(CLI::App& app, Action& action);
 void addIsovaluesCommand(CLI::App& app, Action& action);
 void addAutotfCommand(CLI::App& app, Action& action);
 void addSettingsCommand(CLI::App& app, Action& action);
+void addSchemaCommand(CLI::App& app, Action& action);
 
 }  // namespace fathom::app

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "commands/CommandLine.h"
 #include "commands/Commands.h"
 #include "fathom/io/FormatRegistry.h"
 
@@ -98,21 +99,9 @@ void printMarkdown(std::ostream& out) {
 }  // namespace
 
 void addFormatsCommand(CLI::App& app, Action& action) {
-  CLI::App* command = app.add_subcommand("formats", "list the volume file formats read and written, and what each keeps");
-  struct Args {
-    bool json = false, markdown = false;
-  };
-  auto args = std::make_shared<Args>();
-  auto* json = command->add_flag("--json", args->json, "print the formats as JSON");
-  command->add_flag("--markdown", args->markdown, "print the formats as a Markdown table")->excludes(json);
-  command->callback([&action, args] {
-    action = [args] {
-      if (args->json) std::cout << catalogJson().dump(2) << "\n";
-      else if (args->markdown) printMarkdown(std::cout);
-      else printText(std::cout);
-      return 0;
-    };
-  });
+  addCatalogCommand(app, action, "formats", "list the volume file formats read and written, and what each keeps",
+                    {[] { printText(std::cout); }, [] { std::cout << catalogJson().dump(2) << "\n"; },
+                     [] { printMarkdown(std::cout); }});
 }
 
 }  // namespace fathom::app

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "commands/CommandLine.h"
 #include "commands/Commands.h"
 #include "fathom/document/DocumentSchema.h"
 #include "fathom/ops/OperationRegistry.h"
@@ -51,21 +52,9 @@ void printMarkdown(std::ostream& out) {
 }  // namespace
 
 void addOpsCommand(CLI::App& app, Action& action) {
-  CLI::App* command = app.add_subcommand("ops", "list the operations of a transfer function and their parameters");
-  struct Args {
-    bool json = false, markdown = false;
-  };
-  auto args = std::make_shared<Args>();
-  auto* json = command->add_flag("--json", args->json, "print the catalog as JSON");
-  command->add_flag("--markdown", args->markdown, "print the catalog as a Markdown reference")->excludes(json);
-  command->callback([&action, args] {
-    action = [args] {
-      if (args->json) std::cout << operationsCatalog().dump(2) << "\n";
-      else if (args->markdown) printMarkdown(std::cout);
-      else printText(std::cout);
-      return 0;
-    };
-  });
+  addCatalogCommand(app, action, "ops", "list the operations of a transfer function and their parameters",
+                    {[] { printText(std::cout); }, [] { std::cout << operationsCatalog().dump(2) << "\n"; },
+                     [] { printMarkdown(std::cout); }});
 }
 
 }  // namespace fathom::app

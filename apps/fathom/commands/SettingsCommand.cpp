@@ -4,6 +4,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
+#include "commands/CommandLine.h"
 #include "commands/Commands.h"
 #include "fathom/document/DocumentSchema.h"
 #include "fathom/render/RenderMode.h"
@@ -69,32 +70,14 @@ void printText(std::ostream& out, const std::string& indent, const std::vector<S
 }  // namespace
 
 void addSettingsCommand(CLI::App& app, Action& action) {
-  CLI::App* schema = app.add_subcommand("schema", "print the JSON Schema of transfer-function documents");
-  schema->callback([&action] {
-    action = [] {
-      std::cout << transferFunctionSchema().dump(2) << "\n";
-      return 0;
-    };
-  });
-  CLI::App* command = app.add_subcommand("settings", "list the coloring and render settings, their flags and ranges");
-  struct Args {
-    bool json = false, markdown = false;
-  };
-  auto args = std::make_shared<Args>();
-  auto* json = command->add_flag("--json", args->json, "print the settings as JSON");
-  command->add_flag("--markdown", args->markdown, "print the settings as a Markdown reference")->excludes(json);
-  command->callback([&action, args] {
-    action = [args] {
-      if (args->json) std::cout << settingsCatalog().dump(2) << "\n";
-      else if (args->markdown) printMarkdown(std::cout);
-      else
-        for (const Section& section : sections()) {
-          std::cout << section.name << "\n";
-          printText(std::cout, "    ", section.specs);
-        }
-      return 0;
-    };
-  });
+  addCatalogCommand(app, action, "settings", "list the coloring and render settings, their flags and ranges",
+                    {[] {
+                       for (const Section& section : sections()) {
+                         std::cout << section.name << "\n";
+                         printText(std::cout, "    ", section.specs);
+                       }
+                     },
+                     [] { std::cout << settingsCatalog().dump(2) << "\n"; }, [] { printMarkdown(std::cout); }});
 }
 
 }  // namespace fathom::app
