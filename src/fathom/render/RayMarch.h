@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <utility>
 
 #include "fathom/render/EmptySpace.h"
 #include "fathom/render/FrameSetup.h"
@@ -25,11 +26,15 @@ namespace {
 template <class Compositor>
 class RayMarch {
  public:
-  RayMarch(const FrameSetup& frame, const VolumeRay& ray, Compositor& compositor)
-      : frame_(frame), ray_(ray), compositor_(compositor), walk_(ray, frame.tileCounts) {}
+  RayMarch(const FrameSetup& frame, const VolumeRay& ray) : frame_(frame), ray_(ray), walk_(ray, frame.tileCounts) {}
 
-  // Marches until the ray leaves the volume or the compositor is done; returns the samples taken.
-  int64_t run() {
+  // Marches until the ray leaves the volume or the compositor (made from frame, ray and `args`)
+  // is done, and writes the compositor's result to `out`. The compositor is a local here, not
+  // a member: its state then stays in registers, where through `this` every sample stored it
+  // (6% more instructions for average, 7% for attenuated_mip).
+  template <class... Args>
+  void run(float out[4], Args&&... args) {
+    Compositor compositor(frame_, ray_, std::forward<Args>(args)...);
     k_ = int64_t(std::ceil(ray_.tNear / frame_.step - ray_.offset));
     const float tLast = float(ray_.tFar);
     float p[3];
@@ -47,43 +52,45 @@ class RayMarch {
       const int64_t tileIndex = frame_.maps[0]->tileIndex(tile[0], tile[1], tile[2]);
       if (knownStepOver<Compositor>(frame_, tileIndex) && stepOver(exit)) continue;
       ray_.at(t, p);
-      bool prepared = rangeTile();
-      bool skip = skippable();
+      bool prepared = rangeTile(compositor);
+      bool skip = skippable(compositor);
       if (!skip && !prepared) {
         // The bound was too loose: with the tile's own range the decision is the one every
         // evaluation mode makes, so their images stay identical.
-        prepareTile();
+        prepareTile(compositor);
         prepared = true;
-        skip = skippable();
+        skip = skippable(compositor);
       }
       if (skip) {
-        const double end = skippableEnd(p, t, exit, tileIndex);
+        const double end = skippableEnd(compositor, p, t, exit, tileIndex);
         if (end > ray_.tFar) break;
-        if (skipTo(end, exit)) {
+        if (skipTo(compositor, end, exit)) {
           if (done_) break;
           continue;
         }
       }
       // Sampling after all (an iso ray resuming inside a region it skipped): the values are needed.
-      if (!prepared) prepareTile();
-      enterTile(tileIndex);
-      if (sampleTile(exit, tLast)) break;
+      if (!prepared) prepareTile(compositor);
+      enterTile(compositor, tileIndex);
+      if (sampleTile(compositor, exit, tLast)) break;
       if (!(exit < std::numeric_limits<double>::infinity())) break;  // the last tile: all its samples are taken
       walk_.step();
     }
-    return samples_;
+    compositor.finish(out, samples_);
   }
 
+  int64_t samples() const { return samples_; }
   int64_t skipped() const { return skipped_; }  // positions skipped in empty space
 
  private:
+
   // Skipping decides on what is known without computing (the tile's range once prepared,
   // otherwise the field's bound: empty space far from any structure is never computed); sampling
   // needs the tile prepared. Returns whether the tile is prepared.
-  bool rangeTile() {
+  bool rangeTile(const Compositor& compositor) {
     const int64_t* tile = walk_.tile;
     bool prepared = true;
-    for (int c = 0; c < compositor_.channels(); ++c)
+    for (int c = 0; c < compositor.channels(); ++c)
       if (!frame_.skipping || !frame_.maps[c]->tileBound(tile[0], tile[1], tile[2], low_[c], high_[c])) {
         frame_.maps[c]->prepareTile(tile[0], tile[1], tile[2], low_[c], high_[c]);
       } else {
@@ -92,14 +99,14 @@ class RayMarch {
     return prepared;
   }
 
-  void prepareTile() {
+  void prepareTile(const Compositor& compositor) {
     const int64_t* tile = walk_.tile;
-    for (int c = 0; c < compositor_.channels(); ++c)
+    for (int c = 0; c < compositor.channels(); ++c)
       frame_.maps[c]->prepareTile(tile[0], tile[1], tile[2], low_[c], high_[c]);
   }
 
-  bool skippable() const {
-    return frame_.skipping && canSkipRanges(frame_, compositor_, [&](int c, float& l, float& h) {
+  bool skippable(const Compositor& compositor) const {
+    return frame_.skipping && canSkipRanges(frame_, compositor, [&](int c, float& l, float& h) {
              l = low_[c], h = high_[c];
              return true;
            });
@@ -108,7 +115,7 @@ class RayMarch {
   // Where a skip from the skippable tile at `p` may go: past the tile, then whole empty bricks,
   // then whole empty macro cells (64^3, 128^3, ... voxels) in one step, seams between their bricks
   // included, so an empty ray crosses a handful of regions.
-  double skippableEnd(const float p[3], float t, double exit, int64_t tileIndex) const {
+  double skippableEnd(const Compositor& compositor, const float p[3], float t, double exit, int64_t tileIndex) const {
     double end = exit;
     const int64_t* tile = walk_.tile;
     const int tileShift = frame_.brickShift - BrickMap::kTileShift;
@@ -117,7 +124,7 @@ class RayMarch {
     // check first and the ray's way through it only when it is skippable.
     for (int level = 0; level <= frame_.macroLevels; ++level) {
       const int64_t cell[3] = {brick[0] >> level, brick[1] >> level, brick[2] >> level};
-      if (!canSkipCell(frame_, compositor_, level, cell)) {
+      if (!canSkipCell(frame_, compositor, level, cell)) {
         if (level == 0) recordStepOver<Compositor>(frame_, tileIndex);
         break;
       }
@@ -146,13 +153,13 @@ class RayMarch {
 
   // Past the skippable region that ends at `end` (the tile's own end: `exit`); false when that
   // passes no sample. done_ when compositing the region (dvr's surface layers) made the ray opaque.
-  bool skipTo(double end, double exit) {
+  bool skipTo(Compositor& compositor, double end, double exit) {
     int64_t next = sampleAfter(end);
     if constexpr (Compositor::kResumesInside) next -= 1;
     if (next <= k_) return false;
     skipped_ += next - k_;
     k_ = next;
-    if (compositor_.crossSkipped(low_)) {
+    if (compositor.crossSkipped(low_)) {
       done_ = true;
       return true;
     }
@@ -166,36 +173,47 @@ class RayMarch {
     return true;
   }
 
-  void enterTile(int64_t tileIndex) {
+  void enterTile(const Compositor& compositor, int64_t tileIndex) {
     const int64_t* tile = walk_.tile;
     for (int axis = 0; axis < 3; ++axis) tileOrigin_[axis] = float(tile[axis] * BrickMap::kTile);
-    for (int c = 0; c < compositor_.channels(); ++c) {
+    for (int c = 0; c < compositor.channels(); ++c) {
       BrickMap& map = *frame_.maps[c];
       data_.values[c] = map.tileValues(tileIndex);
-      if (compositor_.wantsGradients(c)) {
+      if (compositor.wantsGradients(c)) {
         if (!map.gradientReady(tileIndex)) map.makeGradientTile(tile[0], tile[1], tile[2], true);
         data_.gradients[c] = map.readyTileGradients(tileIndex);
       }
     }
   }
 
-  // The samples inside the tile, up to `exit`; true when the ray is done.
-  bool sampleTile(double exit, float tLast) {
+  // The samples inside the tile, up to `exit`; true when the ray is done. The loop works on
+  // locals: with the members, every sample stored them (4% more instructions in projections).
+  bool sampleTile(Compositor& compositor, double exit, float tLast) {
     const float step = frame_.step;
-    const int64_t end = std::max(k_ + 1, int64_t(std::ceil(std::min(exit, double(tLast) + step) * frame_.inverseStep - ray_.offset)));
-    for (; k_ < end; ++k_) {
-      const float t = ray_.sampleT(k_, step);
-      if (t > tLast) return true;
-      const TilePoint at = locate(ray_.origin4 + ray_.direction4 * t, tileOrigin_, frame_.maxPosition);
-      ++samples_;
-      if (compositor_.sample(data_, at, t)) return true;
+    const Vec4f origin = ray_.origin4, direction = ray_.direction4, tileOrigin = tileOrigin_;
+    const Vec4f maxPosition = frame_.maxPosition;
+    int64_t k = k_, samples = samples_;
+    const int64_t end = std::max(k + 1, int64_t(std::ceil(std::min(exit, double(tLast) + step) * frame_.inverseStep - ray_.offset)));
+    bool done = false;
+    for (; k < end; ++k) {
+      const float t = ray_.sampleT(k, step);
+      if (t > tLast) {
+        done = true;
+        break;
+      }
+      const TilePoint at = locate(origin + direction * t, tileOrigin, maxPosition);
+      ++samples;
+      if (compositor.sample(data_, at, t)) {
+        done = true;
+        break;
+      }
     }
-    return false;
+    k_ = k, samples_ = samples;
+    return done;
   }
 
   const FrameSetup& frame_;
   const VolumeRay& ray_;
-  Compositor& compositor_;
   TileWalk walk_;
   int64_t k_ = 0;         // the next sample's number
   int64_t samples_ = 0, skipped_ = 0;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <optional>
+#include <utility>
 
 #include "fathom/core/Error.h"
 #include "fathom/core/Parallel.h"
@@ -55,25 +56,20 @@ class TileTracer {
 
   template <Mode mode, int fixedChannels>
   void marchChannels(const VolumeRay& ray, float out[4]) {
-    if constexpr (mode == Mode::Dvr || mode == Mode::Boundary) {
-      FrontToBack<mode, fixedChannels> compositor(frame_, ray);
-      composite(ray, compositor, out);
-    } else if constexpr (mode == Mode::Iso) {
-      IsoSurface<fixedChannels> compositor(frame_, ray, accessors_);
-      composite(ray, compositor, out);
-    } else {
-      Projection<mode, fixedChannels> compositor(frame_, ray);
-      composite(ray, compositor, out);
-    }
+    if constexpr (mode == Mode::Dvr || mode == Mode::Boundary)
+      marchWith<FrontToBack<mode, fixedChannels>>(ray, out);
+    else if constexpr (mode == Mode::Iso)
+      marchWith<IsoSurface<fixedChannels>>(ray, out, accessors_);
+    else
+      marchWith<Projection<mode, fixedChannels>>(ray, out);
   }
 
-  template <class Compositor>
-  void composite(const VolumeRay& ray, Compositor& compositor, float out[4]) {
-    RayMarch<Compositor> march(frame_, ray, compositor);
-    const int64_t samples = march.run();
-    counters_.samples += samples;
+  template <class Compositor, class... Args>
+  void marchWith(const VolumeRay& ray, float out[4], Args&&... args) {
+    RayMarch<Compositor> march(frame_, ray);
+    march.run(out, std::forward<Args>(args)...);
+    counters_.samples += march.samples();
     counters_.skipped += march.skipped();
-    compositor.finish(out, samples);
   }
 
   const FrameSetup& frame_;
