@@ -18,9 +18,8 @@
 namespace fathom::raycast {
 
 // Internal linkage for the march and the headers only it and RayTracer.cpp include: they are
-// parts of one translation unit, and GCC inlines internal functions (single call sites, hot
-// helpers such as shade() and the tile walk) where it keeps external inline ones out of line;
-// with external linkage a dvr frame took up to a quarter longer.
+// parts of one translation unit, and GCC inlines internal functions where it keeps external
+// inline ones (the skipping decisions, called per tile) out of line.
 namespace {
 
 template <class Compositor>
@@ -30,8 +29,8 @@ class RayMarch {
 
   // Marches until the ray leaves the volume or the compositor (made from frame, ray and `args`)
   // is done, and writes the compositor's result to `out`. The compositor is a local here, not
-  // a member: its state then stays in registers, where through `this` every sample stored it
-  // (6% more instructions for average, 7% for attenuated_mip).
+  // a member: its state then stays in registers, where through a pointer every sample stored it
+  // (up to 7% more instructions in the projections).
   template <class... Args>
   void run(float out[4], Args&&... args) {
     Compositor compositor(frame_, ray_, std::forward<Args>(args)...);
@@ -52,22 +51,11 @@ class RayMarch {
       const int64_t tileIndex = frame_.maps[0]->tileIndex(tile[0], tile[1], tile[2]);
       if (knownStepOver<Compositor>(frame_, tileIndex) && stepOver(exit)) continue;
       ray_.at(t, p);
-      bool prepared = rangeTile(compositor);
-      bool skip = skippable(compositor);
-      if (!skip && !prepared) {
-        // The bound was too loose: with the tile's own range the decision is the one every
-        // evaluation mode makes, so their images stay identical.
-        prepareTile(compositor);
-        prepared = true;
-        skip = skippable(compositor);
-      }
-      if (skip) {
-        const double end = skippableEnd(compositor, p, t, exit, tileIndex);
-        if (end > ray_.tFar) break;
-        if (skipTo(compositor, end, exit)) {
-          if (done_) break;
-          continue;
-        }
+      bool prepared;
+      if (skippableTile(compositor, prepared)) {
+        const Skip skip = skipFrom(compositor, p, t, exit, tileIndex);
+        if (skip == Skip::RayDone) break;
+        if (skip == Skip::Moved) continue;
       }
       // Sampling after all (an iso ray resuming inside a region it skipped): the values are needed.
       if (!prepared) prepareTile(compositor);
@@ -112,6 +100,30 @@ class RayMarch {
            });
   }
 
+  // Whether the current tile can be skipped; `prepared` says whether the decision needed its
+  // values (the bound alone was not enough).
+  bool skippableTile(const Compositor& compositor, bool& prepared) {
+    prepared = rangeTile(compositor);
+    bool skip = skippable(compositor);
+    if (!skip && !prepared) {
+      // The bound was too loose: with the tile's own range the decision is the one every
+      // evaluation mode makes, so their images stay identical.
+      prepareTile(compositor);
+      prepared = true;
+      skip = skippable(compositor);
+    }
+    return skip;
+  }
+
+  enum class Skip { None, Moved, RayDone };  // no sample passed; the march moved on; the ray is done
+
+  // From the skippable tile at `p` as far as the skippable region reaches.
+  Skip skipFrom(Compositor& compositor, const float p[3], float t, double exit, int64_t tileIndex) {
+    const double end = skippableEnd(compositor, p, t, exit, tileIndex);
+    if (end > ray_.tFar) return Skip::RayDone;
+    return skipTo(compositor, end, exit);
+  }
+
   // Where a skip from the skippable tile at `p` may go: past the tile, then whole empty bricks,
   // then whole empty macro cells (64^3, 128^3, ... voxels) in one step, seams between their bricks
   // included, so an empty ray crosses a handful of regions.
@@ -151,26 +163,23 @@ class RayMarch {
     return true;
   }
 
-  // Past the skippable region that ends at `end` (the tile's own end: `exit`); false when that
-  // passes no sample. done_ when compositing the region (dvr's surface layers) made the ray opaque.
-  bool skipTo(Compositor& compositor, double end, double exit) {
+  // Past the skippable region that ends at `end` (the tile's own end: `exit`). Compositing the
+  // region (dvr's surface layers) may make the ray opaque.
+  Skip skipTo(Compositor& compositor, double end, double exit) {
     int64_t next = sampleAfter(end);
     if constexpr (Compositor::kResumesInside) next -= 1;
-    if (next <= k_) return false;
+    if (next <= k_) return Skip::None;
     skipped_ += next - k_;
     k_ = next;
-    if (compositor.crossSkipped(low_)) {
-      done_ = true;
-      return true;
-    }
+    if (compositor.crossSkipped(low_)) return Skip::RayDone;
     if (!Compositor::kResumesInside && end == exit) {
       walk_.step();  // only this tile: the next sample lies beyond its face
-      return true;
+      return Skip::Moved;
     }
     float p[3];
     ray_.at(ray_.sampleT(k_, frame_.step), p);
     walk_.start(p);
-    return true;
+    return Skip::Moved;
   }
 
   void enterTile(const Compositor& compositor, int64_t tileIndex) {
@@ -187,7 +196,7 @@ class RayMarch {
   }
 
   // The samples inside the tile, up to `exit`; true when the ray is done. The loop works on
-  // locals: with the members, every sample stored them (4% more instructions in projections).
+  // locals: on the members, every sample stored them.
   bool sampleTile(Compositor& compositor, double exit, float tLast) {
     const float step = frame_.step;
     const Vec4f origin = ray_.origin4, direction = ray_.direction4, tileOrigin = tileOrigin_;
@@ -217,7 +226,6 @@ class RayMarch {
   TileWalk walk_;
   int64_t k_ = 0;         // the next sample's number
   int64_t samples_ = 0, skipped_ = 0;
-  bool done_ = false;     // the compositor needs no more samples
   float low_[kMaxChannels], high_[kMaxChannels];  // the current tile's ranges (or bounds)
   Vec4f tileOrigin_ = {0, 0, 0, 0};  // first voxel of the tile being sampled
   TileData data_;
