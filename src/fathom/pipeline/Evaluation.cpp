@@ -133,54 +133,72 @@ std::shared_ptr<const Evaluation> Evaluation::build(std::shared_ptr<Engine> engi
 
 void Evaluation::plan(const EvaluationRequest& request) {
   source_ = engine_->sourceInfo(channel_);
+  planChain(request.steps);
+  buildStages(materializedRanges(request));
+  // The chain steps now live in plan_/stages_; the request (and its TransferStep pointers) may go.
+  for (auto& step : chain_) step.document = nullptr;
+}
+
+void Evaluation::planChain(const std::vector<TransferStep>& steps) {
   uint64_t key = sourceKey(channel_);
-  for (size_t index = 0; index < request.steps.size(); ++index) {
-    const TransferStep& step = request.steps[index];
+  for (size_t index = 0; index < steps.size(); ++index) {
+    const TransferStep& step = steps[index];
     StepPlan entry{int(index), step.op, step.enabled, 0, step.enabled ? "" : "disabled"};
     if (step.enabled) {
-      std::string path = "/steps/" + std::to_string(index);
-      validateStep(step, path);
-      OperationPtr op;
-      try {
-        op = createOperation(step.op, step.params, source_, path + " (" + step.op + ")");
-      } catch (const ParameterError& error) {
-        // Checks across parameters happen in the operation's constructor, which does not know the path.
-        if (std::string_view(error.what()).rfind(path, 0) == 0) throw;
-        throw ParameterError(path + " (" + step.op + "): " + error.what());
-      }
+      OperationPtr op = createStep(step, index);
       key = chainKey(key, *op);
-      chain_.push_back({int(index), &request.steps[index], key, op});
+      chain_.push_back({int(index), &step, key, op});
       entry.key = key;
     }
     plan_.push_back(entry);
   }
   key_ = key;
+}
 
-  // Which chain positions are materialized, as [first, last] ranges.
-  std::vector<std::pair<size_t, size_t>> groups;
-  if (!chain_.empty()) {
-    if (mode_ == EvaluationMode::Reconstruct) {
-      groups.push_back({0, chain_.size() - 1});
-    } else if (mode_ == EvaluationMode::Hybrid && !request.groups.empty()) {
-      for (const auto& group : request.groups) {
-        if (group.empty()) continue;
-        size_t first = chain_.size(), last = 0;
-        for (size_t position = 0; position < chain_.size(); ++position)
-          if (chain_[position].step >= group.front() && chain_[position].step <= group.back()) {
-            first = std::min(first, position);
-            last = position;
-          }
-        if (first < chain_.size()) groups.push_back({first, last});
-      }
-    } else if (mode_ == EvaluationMode::Hybrid) {
-      std::vector<CostStep> costs;
-      for (const auto& step : chain_) costs.push_back({step.op->radius(), step.op->isPointwise()});
-      size_t prefix =
-          CostModel{}.materializedPrefix(costs, grid().dims, engine_->brickSize(), request.expectedFraction);
-      if (prefix > 0) groups.push_back({0, prefix - 1});
-    }
+OperationPtr Evaluation::createStep(const TransferStep& step, size_t index) const {
+  std::string path = "/steps/" + std::to_string(index);
+  validateStep(step, path);
+  try {
+    return createOperation(step.op, step.params, source_, path + " (" + step.op + ")");
+  } catch (const ParameterError& error) {
+    // Checks across parameters happen in the operation's constructor, which does not know the path.
+    if (std::string_view(error.what()).rfind(path, 0) == 0) throw;
+    throw ParameterError(path + " (" + step.op + "): " + error.what());
   }
+}
 
+std::vector<Evaluation::PositionRange> Evaluation::materializedRanges(const EvaluationRequest& request) const {
+  if (chain_.empty()) return {};
+  if (mode_ == EvaluationMode::Reconstruct) return {{0, chain_.size() - 1}};
+  if (mode_ != EvaluationMode::Hybrid) return {};
+  if (!request.groups.empty()) return documentRanges(request.groups);
+  return costModelRange(request.expectedFraction);
+}
+
+std::vector<Evaluation::PositionRange> Evaluation::documentRanges(const std::vector<std::vector<int>>& groups) const {
+  std::vector<PositionRange> ranges;
+  for (const auto& group : groups) {
+    if (group.empty()) continue;
+    size_t first = chain_.size(), last = 0;
+    for (size_t position = 0; position < chain_.size(); ++position)
+      if (chain_[position].step >= group.front() && chain_[position].step <= group.back()) {
+        first = std::min(first, position);
+        last = position;
+      }
+    if (first < chain_.size()) ranges.push_back({first, last});
+  }
+  return ranges;
+}
+
+std::vector<Evaluation::PositionRange> Evaluation::costModelRange(double expectedFraction) const {
+  std::vector<CostStep> costs;
+  for (const auto& step : chain_) costs.push_back({step.op->radius(), step.op->isPointwise()});
+  size_t prefix = CostModel{}.materializedPrefix(costs, grid().dims, engine_->brickSize(), expectedFraction);
+  if (prefix == 0) return {};
+  return {{0, prefix - 1}};
+}
+
+void Evaluation::buildStages(const std::vector<PositionRange>& groups) {
   Stage source;
   source.owner = engine_->volumePointer();
   source.dense = engine_->volume().channel(channel_).data();
@@ -189,63 +207,68 @@ void Evaluation::plan(const EvaluationRequest& request) {
   size_t nextGroup = 0;
   for (size_t position = 0; position < chain_.size(); ++position) {
     token_.check(kSuperseded);
-    ChainStep& step = chain_[position];
-    StepPlan& entry = plan_[size_t(step.step)];
     if (nextGroup < groups.size() && groups[nextGroup].first == position) {
-      size_t last = groups[nextGroup].second;
-      ++nextGroup;
-      auto values = engine_->findMaterialized(chain_[last].key);
-      if (!values) {
-        if (stages_.size() == 1 && pending.empty()) {
-          values = reconstruct(position, last, stages_[0].dense);
-        } else {
-          auto input = std::make_shared<const std::vector<float>>(evaluateWholeSoFar(pending));
-          values = reconstruct(position, last, input->data());
-        }
-        engine_->storeMaterialized(chain_[last].key, values);
-      }
-      std::vector<int> documentSteps;
-      for (size_t inGroup = position; inGroup <= last; ++inGroup) {
-        plan_[size_t(chain_[inGroup].step)].evaluation = "materialized";
-        documentSteps.push_back(chain_[inGroup].step);
-      }
-      materializedGroups_.push_back(documentSteps);
-      materialized_ = values;
-      Stage dense;
-      dense.owner = values;
-      dense.dense = values->data();
-      stages_.assign(1, dense);
-      // Only the result of the last group stays reachable as a whole volume.
-      pending.clear();
-      position = last;
+      const PositionRange group = groups[nextGroup++];
+      materializeGroup(group, pending);
+      position = group.second;
       continue;
     }
-    if (step.op->needsWholeInput()) {
-      // Its whole input is computed once through the stages so far (filling their caches), the
-      // operation is prepared from it and kept by the engine under this step's key.
-      step.op = preparedOperation(step, [&](Operation& fresh) {
-        std::vector<float> whole = evaluateWholeSoFar(pending);
-        fresh.prepare(ConstBlock{grid().bounds(), whole.data()});
-      });
-    }
-    if (step.op->isPointwise()) {
-      pending.push_back({step.op, engine_->counters(step.key)});
-      entry.evaluation = "folded";
-    } else {
-      Stage stage;
-      stage.op = step.op;
-      stage.radius = step.op->radius();
-      stage.key = step.key;
-      stage.counters = engine_->counters(step.key);
-      stage.inputMaps = std::move(pending);
-      pending.clear();
-      stages_.push_back(std::move(stage));
-      entry.evaluation = "cached";
-    }
+    addStep(chain_[position], pending);
   }
   finalMaps_ = std::move(pending);
-  // The chain steps now live in plan_/stages_; the request (and its TransferStep pointers) may go.
-  for (auto& step : chain_) step.document = nullptr;
+}
+
+void Evaluation::materializeGroup(PositionRange group, std::vector<PointwiseStep>& pending) {
+  const auto [first, last] = group;
+  auto values = engine_->findMaterialized(chain_[last].key);
+  if (!values) {
+    if (stages_.size() == 1 && pending.empty()) {
+      values = reconstruct(first, last, stages_[0].dense);
+    } else {
+      auto input = std::make_shared<const std::vector<float>>(evaluateWholeSoFar(pending));
+      values = reconstruct(first, last, input->data());
+    }
+    engine_->storeMaterialized(chain_[last].key, values);
+  }
+  std::vector<int> documentSteps;
+  for (size_t inGroup = first; inGroup <= last; ++inGroup) {
+    plan_[size_t(chain_[inGroup].step)].evaluation = "materialized";
+    documentSteps.push_back(chain_[inGroup].step);
+  }
+  materializedGroups_.push_back(documentSteps);
+  materialized_ = values;
+  Stage dense;
+  dense.owner = values;
+  dense.dense = values->data();
+  stages_.assign(1, dense);
+  // Only the result of the last group stays reachable as a whole volume.
+  pending.clear();
+}
+
+void Evaluation::addStep(ChainStep& step, std::vector<PointwiseStep>& pending) {
+  StepPlan& entry = plan_[size_t(step.step)];
+  if (step.op->needsWholeInput()) {
+    // Its whole input is computed once through the stages so far (filling their caches), the
+    // operation is prepared from it and kept by the engine under this step's key.
+    step.op = preparedOperation(step, [&](Operation& fresh) {
+      std::vector<float> whole = evaluateWholeSoFar(pending);
+      fresh.prepare(ConstBlock{grid().bounds(), whole.data()});
+    });
+  }
+  if (step.op->isPointwise()) {
+    pending.push_back({step.op, engine_->counters(step.key)});
+    entry.evaluation = "folded";
+    return;
+  }
+  Stage stage;
+  stage.op = step.op;
+  stage.radius = step.op->radius();
+  stage.key = step.key;
+  stage.counters = engine_->counters(step.key);
+  stage.inputMaps = std::move(pending);
+  pending.clear();
+  stages_.push_back(std::move(stage));
+  entry.evaluation = "cached";
 }
 
 OperationPtr Evaluation::preparedOperation(const ChainStep& step, const std::function<void(Operation&)>& prepare) const {

@@ -15,6 +15,7 @@
 #include <memory>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "fathom/core/CancelToken.h"
@@ -105,8 +106,27 @@ class Evaluation : public std::enable_shared_from_this<Evaluation> {
     OperationPtr op;
   };
 
+  using PositionRange = std::pair<size_t, size_t>;  // chain positions [first, last]
+
   Evaluation() = default;
+  // Planning, in this order: the chain, the groups materialized whole, the stages.
   void plan(const EvaluationRequest& request);
+  // Validates and creates the enabled steps' operations, each keyed by everything upstream.
+  void planChain(const std::vector<TransferStep>& steps);
+  OperationPtr createStep(const TransferStep& step, size_t index) const;
+  // Which chain positions are materialized: all (reconstruct), the document's groups or the cost
+  // model's leading group (hybrid), none (integrated).
+  std::vector<PositionRange> materializedRanges(const EvaluationRequest& request) const;
+  // The document's groups (step indices) as chain positions; disabled steps drop out.
+  std::vector<PositionRange> documentRanges(const std::vector<std::vector<int>>& groups) const;
+  std::vector<PositionRange> costModelRange(double expectedFraction) const;
+  // Stage 0 is the source, or the last group's result; every step after it folds into the next
+  // stage's input (pointwise) or becomes a brick-cached stage.
+  void buildStages(const std::vector<PositionRange>& groups);
+  // The group's whole result (computed, or found in the engine) becomes the dense stage 0.
+  void materializeGroup(PositionRange group, std::vector<PointwiseStep>& pending);
+  // A step outside the groups; prepared first when it needs its whole input.
+  void addStep(ChainStep& step, std::vector<PointwiseStep>& pending);
   std::vector<float> evaluateWholeSoFar(const std::vector<PointwiseStep>& pending) const;
   std::shared_ptr<const std::vector<float>> reconstruct(size_t first, size_t last, const float* input) const;
   std::shared_ptr<const std::vector<float>> reconstructIsolated(size_t first, size_t last, const float* input) const;
