@@ -31,7 +31,9 @@ T parallelReduce(int64_t begin, int64_t end, int64_t grain, T identity, Body&& b
   if (end <= begin) return identity;
   return tbb::parallel_reduce(
       tbb::blocked_range<int64_t>(begin, end, grain > 0 ? grain : 1), identity,
-      [&](const tbb::blocked_range<int64_t>& range, T partial) { return body(range.begin(), range.end(), std::move(partial)); },
+      [&](const tbb::blocked_range<int64_t>& range, T partial) {
+        return body(range.begin(), range.end(), std::move(partial));
+      },
       [&](T a, T b) { return combine(std::move(a), std::move(b)); });
 }
 

@@ -90,7 +90,9 @@ class FrontToBack {
   }
 
   // Premultiplied color and opacity.
-  void finish(float out[4], int64_t) const { out[0] = color_[0], out[1] = color_[1], out[2] = color_[2], out[3] = alpha_; }
+  void finish(float out[4], int64_t) const {
+    out[0] = color_[0], out[1] = color_[1], out[2] = color_[2], out[3] = alpha_;
+  }
 
  private:
   // dvr: the table's opacity, raised by the depth of the surface layers crossed since the last

@@ -74,7 +74,8 @@ bool knownStepOver(const FrameSetup& frame, int64_t tileIndex) {
 template <class Compositor>
 void recordStepOver(const FrameSetup& frame, int64_t tileIndex) {
   if constexpr (Compositor::kKeepsVerdicts)
-    if (frame.tileVerdicts) frame.tileVerdicts[size_t(tileIndex)].store(FrameSetup::kStepOver, std::memory_order_relaxed);
+    if (frame.tileVerdicts)
+      frame.tileVerdicts[size_t(tileIndex)].store(FrameSetup::kStepOver, std::memory_order_relaxed);
 }
 
 }  // namespace

@@ -66,7 +66,8 @@ class Projection {
       const ColorTable& table = *frame_.rawTables[c];
       float value = best_[c];
       if constexpr (mode == Mode::Average) value = sum_[c] / float(samples);
-      if constexpr (mode == Mode::AttenuatedMip) value = float(table.low() + double(value) * (table.high() - table.low()));
+      if constexpr (mode == Mode::AttenuatedMip)
+        value = float(table.low() + double(value) * (table.high() - table.low()));
       const ColorTable::Entry& entry = table.lookup(value);
       out[0] += entry.r, out[1] += entry.g, out[2] += entry.b;
     }

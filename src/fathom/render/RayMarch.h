@@ -71,7 +71,6 @@ class RayMarch {
   int64_t skipped() const { return skipped_; }  // positions skipped in empty space
 
  private:
-
   // Skipping decides on what is known without computing (the tile's range once prepared,
   // otherwise the field's bound: empty space far from any structure is never computed); sampling
   // needs the tile prepared. Returns whether the tile is prepared.
@@ -202,7 +201,8 @@ class RayMarch {
     const Vec4f origin = ray_.origin4, direction = ray_.direction4, tileOrigin = tileOrigin_;
     const Vec4f maxPosition = frame_.maxPosition;
     int64_t k = k_, samples = samples_;
-    const int64_t end = std::max(k + 1, int64_t(std::ceil(std::min(exit, double(tLast) + step) * frame_.inverseStep - ray_.offset)));
+    const int64_t end =
+        std::max(k + 1, int64_t(std::ceil(std::min(exit, double(tLast) + step) * frame_.inverseStep - ray_.offset)));
     bool done = false;
     for (; k < end; ++k) {
       const float t = ray_.sampleT(k, step);

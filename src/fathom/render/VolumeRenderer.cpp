@@ -37,8 +37,10 @@ std::array<double, 2> finiteRange(Field& field) {
   const Range range = parallelReduce(
       0, int64_t(values.size()), 1 << 16, Range{infinity, -infinity},
       [&](int64_t begin, int64_t end, Range part) {
-        for (int64_t i = begin; i < end; ++i)
-          if (std::isfinite(values[size_t(i)])) part = {std::min(part[0], values[size_t(i)]), std::max(part[1], values[size_t(i)])};
+        for (int64_t i = begin; i < end; ++i) {
+          const float value = values[size_t(i)];
+          if (std::isfinite(value)) part = {std::min(part[0], value), std::max(part[1], value)};
+        }
         return part;
       },
       [](Range a, Range b) { return Range{std::min(a[0], b[0]), std::max(a[1], b[1])}; });
