@@ -16,7 +16,7 @@ struct VolumeRay {
   float origin[3], direction[3];
   double inverseDirection[3];   // 0 along an axis the ray does not move on
   Vec4f origin4, direction4;    // origin and direction as vectors
-  float towardsEye[3];          // world axes, unit length
+  float towardsEye[3];          // back along the ray, in the volume's axes (physical, not index units)
   double tNear, tFar;           // the parameters where the ray enters and leaves the cut box
   float offset;                 // jitter: sample k lies at t = (k + offset) * step
 
