@@ -183,7 +183,10 @@ class RayMarch {
 
   void enterTile(const Compositor& compositor, int64_t tileIndex) {
     const int64_t* tile = walk_.tile;
-    for (int axis = 0; axis < 3; ++axis) tileOrigin_[axis] = float(tile[axis] * BrickMap::kTile);
+    // One vector store: sampleTile reads it back as one vector, which cannot be forwarded from
+    // three lane stores and waited for them at every tile (average frames took 16% longer).
+    tileOrigin_ = Vec4f{float(tile[0] * BrickMap::kTile), float(tile[1] * BrickMap::kTile),
+                        float(tile[2] * BrickMap::kTile), 0};
     for (int c = 0; c < compositor.channels(); ++c) {
       BrickMap& map = *frame_.maps[c];
       data_.values[c] = map.tileValues(tileIndex);
