@@ -230,12 +230,7 @@ void Evaluation::materializeGroup(PositionRange group, std::vector<PointwiseStep
     }
     engine_->storeMaterialized(chain_[last].key, values);
   }
-  std::vector<int> documentSteps;
-  for (size_t inGroup = first; inGroup <= last; ++inGroup) {
-    plan_[size_t(chain_[inGroup].step)].evaluation = "materialized";
-    documentSteps.push_back(chain_[inGroup].step);
-  }
-  materializedGroups_.push_back(documentSteps);
+  for (size_t inGroup = first; inGroup <= last; ++inGroup) plan_[size_t(chain_[inGroup].step)].evaluation = "materialized";
   materialized_ = values;
   Stage dense;
   dense.owner = values;

@@ -55,8 +55,6 @@ class Evaluation : public std::enable_shared_from_this<Evaluation> {
   EvaluationMode mode() const { return mode_; }
   uint64_t key() const { return key_; }  // of the whole chain's output
   const std::vector<StepPlan>& steps() const { return plan_; }
-  // The chain steps (document indices) materialized whole, as groups.
-  const std::vector<std::vector<int>>& materializedGroups() const { return materializedGroups_; }
   const std::shared_ptr<Engine>& engine() const { return engine_; }
   const CancelToken& token() const { return token_; }
 
@@ -145,7 +143,6 @@ class Evaluation : public std::enable_shared_from_this<Evaluation> {
   uint64_t key_ = 0;
   std::vector<ChainStep> chain_;
   std::vector<StepPlan> plan_;
-  std::vector<std::vector<int>> materializedGroups_;
   std::vector<Stage> stages_;
   std::shared_ptr<const std::vector<float>> materialized_;  // stage 0 when it is a group's result
   std::vector<PointwiseStep> finalMaps_;
