@@ -97,7 +97,8 @@ class SettingTable {
     return object;
   }
 
-  // Every flag of this table and the tables nested in it.
+  // Every flag of this table and the tables nested in it. The flags refer to this table's entries:
+  // tables are long-lived constants (a function's static, as renderSettingsTable()).
   std::vector<Flag> flags() const {
     std::vector<Flag> flags;
     for (const Entry& entry : entries_) {
