@@ -156,6 +156,37 @@ TEST(SlcReader, UncompressedSlices) {
   EXPECT_EQ(volume.grid().unit, "µm");
 }
 
+// Run-length slices that end a few bytes short, as in VTK's embryo.slc (65535 of 65536), are read
+// as VTK reads them (the missing voxels 0) and the repair is reported; more than a row short is
+// not a slice any reader can make sense of.
+TEST(SlcReader, RepairsRunLengthSlicesThatEndShort) {
+  auto folder = test::temporaryDirectory("slc-short");
+  auto make = [&](size_t shortBy) {
+    std::vector<uint8_t> bytes;
+    auto text = [&](const std::string& t) { bytes.insert(bytes.end(), t.begin(), t.end()); };
+    text("11111\n5 4 2 8\n1 1 1\n1 0 0 1\n0 0 X");
+    for (int64_t z = 0; z < 2; ++z) {
+      std::vector<uint8_t> runs;
+      size_t voxels = 20 - (z == 1 ? shortBy : 0);
+      runs.push_back(uint8_t(0x80 | voxels));  // one literal run
+      for (size_t index = 0; index < voxels; ++index) runs.push_back(uint8_t(10 + index + 20 * z));
+      runs.push_back(0);
+      text(std::to_string(runs.size()) + " X");
+      bytes.insert(bytes.end(), runs.begin(), runs.end());
+    }
+    writeBytes(folder / "a.slc", bytes);
+    return readVolume(folder / "a.slc");
+  };
+  Volume whole = make(0);
+  EXPECT_EQ(whole.metadata.count("repaired"), 0u);
+  Volume repaired = make(1);
+  EXPECT_EQ(repaired.channel(0)[39], 0.f);                     // the missing last voxel
+  EXPECT_EQ(repaired.channel(0)[38], whole.channel(0)[38]);  // everything before it as written
+  ASSERT_EQ(repaired.metadata.count("repaired"), 1u);
+  EXPECT_NE(repaired.metadata["repaired"].find("1 run-length slice"), std::string::npos) << repaired.metadata["repaired"];
+  EXPECT_THROW(make(6), InputError);  // more than a row (5 voxels) short
+}
+
 TEST(RawReader, OptionsDescribeTheFile) {
   auto folder = test::temporaryDirectory("raw");
   writeBytes(folder / "a.raw", concat("HEADER", rampBytes<uint16_t>(kDims, 2, true)));

@@ -65,7 +65,7 @@ int runApply(const ApplyArgs& args) {
   checkWritable(args.output, args.force);
   checkNotInput(args.output, args.input.path);
 
-  auto volume = std::make_shared<const Volume>(readVolume(args.input.path, args.input.readOptions()));
+  auto volume = std::make_shared<const Volume>(args.input.read());
   ApplyOptions options;
   options.mode = mode;
   if (!args.memory.empty()) options.memoryBudget = parseMemorySize(args.memory);

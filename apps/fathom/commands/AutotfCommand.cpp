@@ -27,7 +27,7 @@ struct AutotfArgs {
 
 int runAutotf(const AutotfArgs& args) {
   checkWritable(args.output, args.force);
-  Volume volume = readVolume(args.input.path, args.input.readOptions());
+  Volume volume = args.input.read();
   IsovalueOptions options;
   options.sigma = args.sigma;
   ScaleIsovalues scale = findIsovalues(volume, args.channel, options);

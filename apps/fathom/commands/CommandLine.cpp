@@ -1,5 +1,6 @@
 #include "commands/CommandLine.h"
 
+#include <iostream>
 #include <memory>
 
 #include "fathom/core/Error.h"
@@ -37,6 +38,13 @@ ReadOptions InputOptions::readOptions() const {
     options.rawChannels = channels;
   }
   return options;
+}
+
+Volume InputOptions::read() const {
+  Volume volume = readVolume(path, readOptions());
+  if (auto repaired = volume.metadata.find("repaired"); repaired != volume.metadata.end())
+    std::cerr << "fathom: warning: " << path << ": repaired: " << repaired->second << "\n";
+  return volume;
 }
 
 void addCatalogCommand(CLI::App& app, std::function<int()>& action, const std::string& name, const std::string& help,

@@ -33,6 +33,9 @@ struct InputOptions {
 
   void add(CLI::App& command);
   ReadOptions readOptions() const;  // throws ParameterError on inconsistent raw options
+  // readVolume with these options; what the reader repaired in the file (its "repaired"
+  // metadata) is printed as one warning line on stderr.
+  Volume read() const;
 };
 
 }  // namespace fathom::app

@@ -30,7 +30,7 @@ struct HistogramArgs {
 };
 
 int runHistogram(const HistogramArgs& args) {
-  auto loaded = std::make_shared<const Volume>(readVolume(args.input.path, args.input.readOptions()));
+  auto loaded = std::make_shared<const Volume>(args.input.read());
   const Volume& volume = *loaded;
   if (args.channel < 0 || args.channel >= volume.channelCount())
     throw ParameterError(args.input.path + ": --channel " + std::to_string(args.channel) +

@@ -68,7 +68,7 @@ nlohmann::json statisticsJson(const Statistics& stats) {
 }
 
 int runInfo(const InfoArgs& args) {
-  Volume volume = readVolume(args.input.path, args.input.readOptions());
+  Volume volume = args.input.read();
   const Grid& grid = volume.grid();
 
   // Statistics over all channels together, and per channel when there are several.

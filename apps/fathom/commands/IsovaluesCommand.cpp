@@ -61,7 +61,7 @@ void printScale(const ScaleIsovalues& scale) {
 }
 
 int runIsovalues(const IsovaluesArgs& args) {
-  Volume volume = readVolume(args.input.path, args.input.readOptions());
+  Volume volume = args.input.read();
   IsovalueOptions options;
   options.gradientThreshold = args.gradientThreshold;
   options.gradientQuantile = args.gradientQuantile;

@@ -59,7 +59,7 @@ int runRender(const RenderArgs& args) {
   // half-way at an existing frame and leaves the frames before it.
   if (args.turntable == 0) checkWritable(output, args.force);
   for (int frame = 0; frame < args.turntable; ++frame) checkWritable(framePath(output, frame), args.force);
-  auto volume = std::make_shared<const Volume>(readVolume(args.input.path, args.input.readOptions()));
+  auto volume = std::make_shared<const Volume>(args.input.read());
   double readSeconds = secondsSince(start);
 
   SessionOptions options;

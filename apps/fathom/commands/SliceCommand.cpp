@@ -34,7 +34,7 @@ int runSlice(const SliceArgs& args) {
   for (const auto& text : args.steps) tf.steps.push_back(parseStepArgument(text));
   checkImageExtension(args.output);
   checkWritable(args.output, args.force);
-  auto volume = std::make_shared<const Volume>(readVolume(args.input.path, args.input.readOptions()));
+  auto volume = std::make_shared<const Volume>(args.input.read());
   if (args.channel < 0 || args.channel >= volume->channelCount())
     throw ParameterError("--channel " + std::to_string(args.channel) + ": " + args.input.path + " has " +
                          std::to_string(volume->channelCount()) + " channel(s)");

@@ -58,7 +58,9 @@ class NumberCursor {
 
 // vtkSLCReader's run-length code: a byte n (low 7 bits = count, 0 ends); with the high bit set,
 // n literal bytes follow, otherwise one byte repeated n times.
-void decodeRunLength(std::span<const uint8_t> input, std::span<uint8_t> output, const std::string& file) {
+// Returns how many bytes at the slice's end the runs left out: real files (VTK's embryo.slc) end
+// some slices a byte short, which VTK's reader accepts; up to one row short is repaired with 0.
+size_t decodeRunLength(std::span<const uint8_t> input, std::span<uint8_t> output, size_t rowBytes, const std::string& file) {
   size_t in = 0, out = 0;
   while (in < input.size()) {
     uint8_t code = input[in++];
@@ -75,8 +77,13 @@ void decodeRunLength(std::span<const uint8_t> input, std::span<uint8_t> output, 
     }
     out += count;
   }
+  if (out < output.size() && output.size() - out <= rowBytes) {
+    std::fill(output.begin() + ptrdiff_t(out), output.end(), uint8_t(0));
+    return output.size() - out;
+  }
   if (out != output.size())
     throw InputError(file + ": SLC slice decodes to " + std::to_string(out) + " bytes, expected " + std::to_string(output.size()));
+  return 0;
 }
 
 }  // namespace
@@ -125,6 +132,8 @@ Volume decodeSlc(std::span<const uint8_t> bytes, const std::string& file) {
   NumberCursor cursor(bytes, file);
   cursor.skip(header.dataOffset);
   std::vector<uint8_t> slice(static_cast<size_t>(plane));
+  int64_t shortSlices = 0;
+  size_t mostMissing = 0;
   for (int64_t z = 0; z < grid.dims.z; ++z) {
     int64_t size = cursor.integer();
     cursor.expectX();
@@ -132,7 +141,9 @@ Volume decodeSlc(std::span<const uint8_t> bytes, const std::string& file) {
       throw InputError(file + ": truncated: SLC slice " + std::to_string(z) + " is cut short");
     auto data = bytes.subspan(cursor.position(), size_t(size));
     if (header.compression) {
-      decodeRunLength(data, slice, file);
+      const size_t missing = decodeRunLength(data, slice, size_t(grid.dims.x), file);
+      shortSlices += missing > 0;
+      mostMissing = std::max(mostMissing, missing);
     } else {
       if (uint64_t(size) < plane) requirePayload(uint64_t(size), plane, file);
       std::copy(data.begin(), data.begin() + ptrdiff_t(plane), slice.begin());
@@ -144,6 +155,9 @@ Volume decodeSlc(std::span<const uint8_t> bytes, const std::string& file) {
   volume.metadata["slc.origin_code"] = std::to_string(header.dataOrigin);
   volume.metadata["slc.modality_code"] = std::to_string(header.modality);
   volume.metadata["slc.compression"] = header.compression ? "run-length" : "none";
+  if (shortSlices)
+    volume.metadata["repaired"] = std::to_string(shortSlices) + " run-length slice(s) ended up to " + std::to_string(mostMissing) +
+                                  " byte(s) short; the missing voxels are 0, as VTK's reader leaves them";
   return volume;
 }
 
