@@ -185,6 +185,14 @@ TEST(SlcReader, RepairsRunLengthSlicesThatEndShort) {
   ASSERT_EQ(repaired.metadata.count("repaired"), 1u);
   EXPECT_NE(repaired.metadata["repaired"].find("1 run-length slice"), std::string::npos) << repaired.metadata["repaired"];
   EXPECT_THROW(make(6), InputError);  // more than a row (5 voxels) short
+  // A binary token in the header is shown escaped, not as raw bytes.
+  writeBytes(folder / "b.slc", std::vector<uint8_t>{'1', '1', '1', '1', '1', '\n', '5', ' ', 0x01, 0xff, ' ', '3'});
+  try {
+    readVolume(folder / "b.slc");
+    FAIL() << "read a binary header";
+  } catch (const InputError& error) {
+    EXPECT_NE(std::string(error.what()).find("'\\x01\\xff'"), std::string::npos) << error.what();
+  }
 }
 
 TEST(RawReader, OptionsDescribeTheFile) {

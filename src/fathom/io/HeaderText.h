@@ -10,6 +10,9 @@ namespace fathom {
 
 std::string_view trim(std::string_view text);
 std::string toLower(std::string_view text);
+// A value from a file as a message may show it: printable ASCII kept, other bytes as \xNN, at
+// most 24 characters (a binary file's "token" must not put raw bytes on the terminal).
+std::string printableExcerpt(std::string_view text);
 // Splits on runs of white space.
 std::vector<std::string> splitWords(std::string_view text);
 

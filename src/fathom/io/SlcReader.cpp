@@ -6,6 +6,7 @@
 
 #include "fathom/core/Error.h"
 #include "fathom/io/FileBytes.h"
+#include "fathom/io/HeaderText.h"
 #include "fathom/io/VoxelDecoding.h"
 
 namespace fathom {
@@ -28,14 +29,14 @@ class NumberCursor {
     int64_t value = 0;
     auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
     if (error != std::errc() || end != text.data() + text.size())
-      throw InputError(file_ + ": SLC header value '" + std::string(text) + "' is not an integer");
+      throw InputError(file_ + ": SLC header value '" + printableExcerpt(text) + "' is not an integer");
     return value;
   }
   double number() {
     std::string text(word());
     char* end = nullptr;
     double value = std::strtod(text.c_str(), &end);
-    if (end != text.c_str() + text.size()) throw InputError(file_ + ": SLC header value '" + text + "' is not a number");
+    if (end != text.c_str() + text.size()) throw InputError(file_ + ": SLC header value '" + printableExcerpt(text) + "' is not a number");
     return value;
   }
   // Skips white space and the 'X' that ends a size field.
