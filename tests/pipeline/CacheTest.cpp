@@ -275,6 +275,16 @@ TEST(Session, RejectsBadEditsAndKeepsTheChain) {
   EXPECT_THROW(session.setStepParameter(0, "sizee", 3.0), ParameterError);
   EXPECT_THROW(session.setStepParameter(7, "size", 3.0), ParameterError);
   EXPECT_EQ(session.chain(), threeSteps());
+  // A channel's own steps are checked too, with their path.
+  Chain badChannel = threeSteps();
+  badChannel.channels.push_back({1, {{"median", {{"size", 4.0}}}}});
+  try {
+    session.setChain(badChannel);
+    ADD_FAILURE() << "accepted median size 4 in a channel's steps";
+  } catch (const ParameterError& error) {
+    EXPECT_EQ(std::string(error.what()).rfind("/channels/1/steps/0", 0), 0u) << error.what();
+  }
+  EXPECT_EQ(session.chain(), threeSteps());
   try {
     session.setStepParameter(1, "sigma", -2.0);
   } catch (const ParameterError& error) {

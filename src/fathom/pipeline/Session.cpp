@@ -58,6 +58,13 @@ std::vector<TransferStep>& Session::editableSteps(int channel) {
 
 void Session::setChain(Chain chain) {
   for (size_t index = 0; index < chain.steps.size(); ++index) validateStep(chain.steps[index], "/steps/" + std::to_string(index));
+  for (const ChannelChain& own : chain.channels)
+    for (size_t index = 0; index < own.steps.size(); ++index)
+      validateStep(own.steps[index], "/channels/" + std::to_string(own.channel) + "/steps/" + std::to_string(index));
+  replaceChain(std::move(chain));
+}
+
+void Session::replaceChain(Chain chain) {
   std::lock_guard lock(mutex_);
   chain_ = std::move(chain);
   supersede();
@@ -199,7 +206,8 @@ std::shared_ptr<Field> Session::previewField(int channel) {
   // only the steps from the edited one on.
   wanted.groups.clear();
   for (int step = 0; step < int(wanted.steps.size()); ++step) wanted.groups.push_back({step});
-  if (preview->chain() != wanted) preview->setChain(std::move(wanted));
+  // Not validated again: the scaled copy of a valid chain stays in its ranges (CoarserLevel.h).
+  if (preview->chain() != wanted) preview->replaceChain(std::move(wanted));
   preview->setMode(EvaluationMode::Hybrid);
   return preview->field(channel);
 }

@@ -81,6 +81,7 @@ class Session {
 
  private:
   void supersede();  // with mutex_ held
+  void replaceChain(Chain chain);  // setChain without validating: for chains made from a valid one
   std::shared_ptr<Session> previewSession();
   std::vector<TransferStep>& editableSteps(int channel);
 
