@@ -153,6 +153,7 @@ const SettingTable<RenderSettings>& renderSettingsTable() {
   SettingSpec orientation = boolean("orientation", "orient the volume by the file's direction cosines (false: index axes as stored)");
   orientation.switchFlag = "index-axes";
   orientation.switchValue = false;
+  orientation.switchHelp = "show the voxel index axes as stored, ignoring the file's orientation (direction cosines)";
   static const SettingTable<R> table({
       setting(&R::mode, withFlag(choice("mode", renderModeNames(), "what a pixel shows (see the table of modes)"), "mode")),
       nested(&R::view, number("view", -kInfinity, kInfinity, "", "the camera and the image size"), viewSettingsTable()),

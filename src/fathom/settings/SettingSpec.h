@@ -41,6 +41,7 @@ struct SettingSpec {
   // Boolean: a flag without value that sets `switchValue` ("index-axes" sets orientation false).
   std::string switchFlag;
   bool switchValue = false;
+  std::string switchHelp;  // the switch's own help line
   // Set by the table: the flag that sets this setting together with others ("size" for width and
   // height), for docs and descriptions.
   std::string groupFlag;

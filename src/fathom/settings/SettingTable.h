@@ -113,7 +113,9 @@ class SettingTable {
                          : spec.type == SettingType::Numbers && spec.count == 0 ? ','
                                                                                 : '\0'});
       if (!spec.switchFlag.empty())
-        flags.push_back({spec.switchFlag, spec.help + " (sets " + spec.key + " " + (spec.switchValue ? "true" : "false") + ")",
+        flags.push_back({spec.switchFlag,
+                         (spec.switchHelp.empty() ? spec.help : spec.switchHelp) + " (sets " + spec.key + " " +
+                             (spec.switchValue ? "true" : "false") + ")",
                          false, [&entry](T& value, std::string_view) {
                            entry.read(value, nlohmann::json(entry.spec.switchValue), "--" + entry.spec.switchFlag);
                          },
