@@ -10,6 +10,7 @@
 #include <algorithm>
 
 #include "fathom/core/Error.h"
+#include "fathom/core/NumberText.h"
 #include "fathom/io/FileBytes.h"
 #include "fathom/io/FormatRegistry.h"
 #include "fathom/io/HeaderText.h"
@@ -101,24 +102,18 @@ namespace {
 // Whatever the format, a geometry the renderer and the physical-unit operations can use: finite
 // spacings within 1e-12..1e12 (denormal, infinite or 1e300 spacings crashed the ray caster) and
 // no more than a million times apart, a finite origin and finite direction cosines.
-std::string shortNumber(double value) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%g", value);
-  return text;
-}
-
 void checkGeometry(const Volume& volume, const std::string& source) {
   const Grid& grid = volume.grid();
   double smallest = INFINITY, largest = 0;
   for (int axis = 0; axis < 3; ++axis) {
     const double spacing = grid.spacing[axis];
     if (!std::isfinite(spacing) || spacing < 1e-12 || spacing > 1e12)
-      throw InputError(source + ": voxel spacing " + shortNumber(spacing) + " along axis " + std::to_string(axis) +
+      throw InputError(source + ": voxel spacing " + formatNumber(spacing) + " along axis " + std::to_string(axis) +
                        " is not usable (it must be finite, within 1e-12..1e12)");
     smallest = std::min(smallest, spacing), largest = std::max(largest, spacing);
   }
   if (largest > 1e6 * smallest)
-    throw InputError(source + ": voxel spacings " + shortNumber(smallest) + " and " + shortNumber(largest) +
+    throw InputError(source + ": voxel spacings " + formatNumber(smallest) + " and " + formatNumber(largest) +
                      " are more than a million times apart");
   for (int axis = 0; axis < 3; ++axis)
     if (!std::isfinite(grid.origin[axis])) throw InputError(source + ": the origin is not finite");

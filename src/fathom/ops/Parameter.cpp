@@ -1,9 +1,9 @@
 #include "fathom/ops/Parameter.h"
 
 #include <cmath>
-#include <sstream>
 
 #include "fathom/core/Error.h"
+#include "fathom/core/NumberText.h"
 
 namespace fathom {
 
@@ -32,14 +32,6 @@ const ControlPoints& ParamSet::points(const std::string& name) const {
   return std::get<ControlPoints>(get(name));
 }
 
-namespace {
-std::string formatNumber(double value) {
-  if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
-  std::ostringstream text;
-  text << value;
-  return text.str();
-}
-}  // namespace
 
 std::string describeRange(const ParamSpec& spec) {
   std::string unit = spec.unit.empty() ? "" : " " + spec.unit;

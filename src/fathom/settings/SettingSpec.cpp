@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "fathom/core/Error.h"
+#include "fathom/core/NumberText.h"
 #include "fathom/settings/ColorName.h"
 
 namespace fathom {
@@ -27,13 +28,6 @@ std::string_view toString(SettingType type) {
 }
 
 namespace {
-
-std::string formatNumber(double value) {
-  if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
-  char text[32];
-  std::snprintf(text, sizeof text, "%g", value);
-  return text;
-}
 
 [[noreturn]] void fail(const std::string& path, const std::string& message) { throw ParameterError::at(path, message); }
 
