@@ -202,6 +202,17 @@ nlohmann::json encodeSetting(const M& value, const SettingSpec& spec) {
   else return nlohmann::json(value);
 }
 
+// An entry for a field that a table of its own describes: its spec lists that table's fields.
+template <class T, class U>
+typename SettingTable<T>::Entry describedBy(SettingSpec spec, SettingType type, const SettingTable<U>& table) {
+  typename SettingTable<T>::Entry entry;
+  entry.spec = std::move(spec);
+  entry.spec.type = type;
+  entry.spec.fields = table.specs();
+  entry.spec.requiredFields = table.required();
+  return entry;
+}
+
 }  // namespace detail
 
 // A field of a plain type: double, int, bool, std::string, std::array<double, N>, std::vector of
@@ -225,11 +236,7 @@ typename SettingTable<T>::Entry setting(M T::*member, SettingSpec spec,
 // A field that is a struct of its own, read and written by `table` (which must outlive this one).
 template <class T, class M>
 typename SettingTable<T>::Entry nested(M T::*member, SettingSpec spec, const SettingTable<M>& table) {
-  typename SettingTable<T>::Entry entry;
-  entry.spec = std::move(spec);
-  entry.spec.type = SettingType::Object;
-  entry.spec.fields = table.specs();
-  entry.spec.requiredFields = table.required();
+  auto entry = detail::describedBy<T>(std::move(spec), SettingType::Object, table);
   const SettingTable<M>* inner = &table;
   entry.read = [member, inner](T& value, const nlohmann::json& item, const std::string& path) {
     inner->readInto(item, value.*member, path);
@@ -247,11 +254,7 @@ typename SettingTable<T>::Entry nested(M T::*member, SettingSpec spec, const Set
 // A list of structs, each read and written by `table`; absent when empty.
 template <class T, class U>
 typename SettingTable<T>::Entry objects(std::vector<U> T::*member, SettingSpec spec, const SettingTable<U>& table) {
-  typename SettingTable<T>::Entry entry;
-  entry.spec = std::move(spec);
-  entry.spec.type = SettingType::Objects;
-  entry.spec.fields = table.specs();
-  entry.spec.requiredFields = table.required();
+  auto entry = detail::describedBy<T>(std::move(spec), SettingType::Objects, table);
   const SettingTable<U>* inner = &table;
   entry.read = [member, inner](T& value, const nlohmann::json& item, const std::string& path) {
     if (!item.is_array()) throw ParameterError::at(path, "must be an array");
