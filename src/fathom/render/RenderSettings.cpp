@@ -90,27 +90,25 @@ const SettingTable<ColoringSettings>& coloringSettingsTable() {
                                        SettingType::Numbers, 2),
                                 "range"),
                        "low < high"),
-              std::function<void(const std::optional<std::array<double, 2>>&, const std::string&)>(
-                  [](const std::optional<std::array<double, 2>>& range, const std::string& path) {
-                    if (range) increasingPairs(*range, path, "low < high");
-                  })),
+              [](const std::optional<std::array<double, 2>>& range, const std::string& path) {
+                if (range) increasingPairs(*range, path, "low < high");
+              }),
       setting(&C::opacityPoints,
               withRule(withFlag(ofType(number("opacity_points", -kInfinity, kInfinity, "",
                                               "[intensity, opacity] points of the opacity table; default: a ramp over the range"),
                                        SettingType::NumberLists, 2),
                                 "opacity-points"),
                        "opacities in [0, 1], intensities not decreasing"),
-              std::function<void(const std::vector<std::array<double, 2>>&, const std::string&)>(
-                  [](const std::vector<std::array<double, 2>>& points, const std::string& path) {
-                    if (points.empty()) throw ParameterError::at(path, "must be a non-empty array of [intensity, opacity]");
-                    for (size_t index = 0; index < points.size(); ++index) {
-                      std::string at = path + "/" + std::to_string(index);
-                      if (!(points[index][1] >= 0 && points[index][1] <= 1))
-                        throw ParameterError::at(at + "/1", "must be between 0 and 1");
-                      if (index && points[index][0] < points[index - 1][0])
-                        throw ParameterError::at(at, "intensities must not decrease");
-                    }
-                  })),
+              [](const std::vector<std::array<double, 2>>& points, const std::string& path) {
+                if (points.empty()) throw ParameterError::at(path, "must be a non-empty array of [intensity, opacity]");
+                for (size_t index = 0; index < points.size(); ++index) {
+                  std::string at = path + "/" + std::to_string(index);
+                  if (!(points[index][1] >= 0 && points[index][1] <= 1))
+                    throw ParameterError::at(at + "/1", "must be between 0 and 1");
+                  if (index && points[index][0] < points[index - 1][0])
+                    throw ParameterError::at(at, "intensities must not decrease");
+                }
+              }),
       setting(&C::opacityScale, withFlag(number("opacity_scale", 0, kInfinity, "", "multiplies the opacity table"), "opacity-scale")),
       objects(&C::layers, number("layers", -kInfinity, kInfinity, "", "colored intervals; when given, they replace colormap and ramp"),
               colorLayerTable()),
@@ -174,22 +172,20 @@ const SettingTable<RenderSettings>& renderSettingsTable() {
                                        SettingType::Numbers, 6),
                                 "crop"),
                        "x0 < x1, y0 < y1, z0 < z1"),
-              std::function<void(const std::optional<std::array<double, 6>>&, const std::string&)>(
-                  [](const std::optional<std::array<double, 6>>& crop, const std::string& path) {
-                    if (crop) increasingPairs(*crop, path, "x0 < x1, y0 < y1, z0 < z1");
-                  })),
+              [](const std::optional<std::array<double, 6>>& crop, const std::string& path) {
+                if (crop) increasingPairs(*crop, path, "x0 < x1, y0 < y1, z0 < z1");
+              }),
       setting(&R::clipPlanes,
               withRule(withFlag(ofType(number("clip_planes", -kInfinity, kInfinity, "voxels",
                                               "half-spaces a*x + b*y + c*z + d >= 0 that are kept"),
                                        SettingType::NumberLists, 4),
                                 "clip-planes"),
                        "a non-zero normal (a, b, c)"),
-              std::function<void(const std::vector<std::array<double, 4>>&, const std::string&)>(
-                  [](const std::vector<std::array<double, 4>>& planes, const std::string& path) {
-                    for (size_t index = 0; index < planes.size(); ++index)
-                      if (planes[index][0] == 0 && planes[index][1] == 0 && planes[index][2] == 0)
-                        throw ParameterError::at(path + "/" + std::to_string(index), "needs a non-zero normal (a, b, c)");
-                  })),
+              [](const std::vector<std::array<double, 4>>& planes, const std::string& path) {
+                for (size_t index = 0; index < planes.size(); ++index)
+                  if (planes[index][0] == 0 && planes[index][1] == 0 && planes[index][2] == 0)
+                    throw ParameterError::at(path + "/" + std::to_string(index), "needs a non-zero normal (a, b, c)");
+              }),
       setting(&R::attenuation, withFlag(number("attenuation", 0, kInfinity, "", "attenuated_mip: extinction per unit of normalized intensity"),
                                         "attenuation")),
       setting(&R::orientation, orientation),

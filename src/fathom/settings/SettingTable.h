@@ -220,7 +220,8 @@ typename SettingTable<T>::Entry describedBy(SettingSpec spec, SettingType type, 
 // `rule`); it throws ParameterError::at(path, ...).
 template <class T, class M>
 typename SettingTable<T>::Entry setting(M T::*member, SettingSpec spec,
-                                        std::function<void(const M&, const std::string& path)> check = {}) {
+                                        // Not deduced from: M comes from the field, and a lambda converts.
+                                        std::type_identity_t<std::function<void(const M&, const std::string& path)>> check = {}) {
   typename SettingTable<T>::Entry entry;
   entry.spec = std::move(spec);
   SettingSpec copy = entry.spec;
