@@ -50,15 +50,27 @@ find_package(CLI11 REQUIRED)
 find_package(TBB REQUIRED)
 find_package(pugixml REQUIRED)
 find_package(GDCM REQUIRED)
+# Debian builds cpp-httplib as a shared library; its pkg-config file carries the definitions
+# (TLS, compression) that the header must see to match it.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 
 # One library; every front end (the command today, the browser server and bindings later) links it.
 file(GLOB_RECURSE FATHOM_SOURCES CONFIGURE_DEPENDS src/fathom/*.cpp)
-add_library(fathom STATIC ${FATHOM_SOURCES})
+# The explorer's page (ui/) is compiled into the library, so the server needs no files at run time.
+file(GLOB_RECURSE FATHOM_UI_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/ui/*)
+set(FATHOM_UI_SOURCE ${CMAKE_BINARY_DIR}/generated/UiAssetData.cpp)
+add_custom_command(OUTPUT ${FATHOM_UI_SOURCE}
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}/ui -DOUTPUT=${FATHOM_UI_SOURCE}
+          -P ${PROJECT_SOURCE_DIR}/cmake/EmbedFiles.cmake
+  DEPENDS ${FATHOM_UI_FILES} ${PROJECT_SOURCE_DIR}/cmake/EmbedFiles.cmake
+  COMMENT "Embedding the explorer's page (ui/)")
+add_library(fathom STATIC ${FATHOM_SOURCES} ${FATHOM_UI_SOURCE})
 target_include_directories(fathom PUBLIC src)
 target_link_libraries(fathom
   PUBLIC TBB::tbb Threads::Threads
   PRIVATE ZLIB::ZLIB BZip2::BZip2 PNG::PNG JPEG::JPEG TIFF::TIFF nlohmann_json::nlohmann_json
-          pugixml::pugixml gdcmMSFF gdcmDSED gdcmCommon)
+          pugixml::pugixml gdcmMSFF gdcmDSED gdcmCommon PkgConfig::HTTPLIB)
 target_include_directories(fathom PRIVATE ${GDCM_INCLUDE_DIRS})
 
 file(GLOB_RECURSE FATHOM_APP_SOURCES CONFIGURE_DEPENDS apps/fathom/*.cpp)

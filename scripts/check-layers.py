@@ -6,7 +6,7 @@ import re
 import sys
 
 # Lowest first. Keep in the order of docs/architecture.md's table.
-LAYERS = ["core", "volume", "settings", "io", "image", "ops", "pipeline", "analysis", "render", "document", "scene"]
+LAYERS = ["core", "volume", "settings", "io", "image", "ops", "pipeline", "analysis", "render", "document", "scene", "explore", "server"]
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent / "src" / "fathom"
 INCLUDE = re.compile(r'^\s*#\s*include\s*"fathom/([a-z]+)/')

@@ -5,7 +5,7 @@ set -euo pipefail
 packages=(
   build-essential cmake pkg-config clang
   zlib1g-dev libbz2-dev libpng-dev libjpeg62-turbo-dev libtiff-dev
-  nlohmann-json3-dev libcli11-dev libtbb-dev libpugixml-dev libgdcm-dev
+  nlohmann-json3-dev libcli11-dev libtbb-dev libpugixml-dev libgdcm-dev libcpp-httplib-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-numpy python3-scipy
 )

@@ -36,6 +36,7 @@ int main(int argc, char** argv) {
   app::addAutotfCommand(app, action);
   app::addSettingsCommand(app, action);
   app::addSchemaCommand(app, action);
+  app::addServeCommand(app, action);
 
   try {
     app.parse(argc, argv);

@@ -30,18 +30,8 @@ int runAutotf(const AutotfArgs& args) {
   Volume volume = args.input.read();
   IsovalueOptions options;
   options.sigma = args.sigma;
-  ScaleIsovalues scale = findIsovalues(volume, args.channel, options);
-  std::span<const float> values = volume.channel(args.channel);
-  // Finely binned (whole values for 8/16-bit data): the valleys between plateaus must not be
-  // blurred by the coarse bins of the boundary histogram.
-  Histogram density = computeHistogram(values, {.bins = 4096, .integerValues = holdsWholeNumbers(values)});
-  AutoTransferFunction tf = buildAutoTransferFunction(scale, args.peaks, &density);
-  std::string description = "fathom autotf " + args.input.path + ": boundary iso-values";
-  for (const Isovalue& isovalue : tf.isovalues) {
-    char text[96];
-    std::snprintf(text, sizeof text, " %.4g [%.4g, %.4g]", isovalue.value, isovalue.low, isovalue.high);
-    description += text;
-  }
+  AutoTransferFunction tf = autoTransferFunction(volume, args.channel, options, args.peaks);
+  std::string description = "fathom autotf " + args.input.path + ": " + describeAutoTransferFunction(tf);
   nlohmann::json document = toDocument(tf, description);
   writeAtomically(args.output, args.force, [&](const std::filesystem::path& temporary) {
     std::ofstream stream(temporary, std::ios::binary);

@@ -21,5 +21,6 @@ void addIsovaluesCommand(CLI::App& app, Action& action);
 void addAutotfCommand(CLI::App& app, Action& action);
 void addSettingsCommand(CLI::App& app, Action& action);
 void addSchemaCommand(CLI::App& app, Action& action);
+void addServeCommand(CLI::App& app, Action& action);
 
 }  // namespace fathom::app

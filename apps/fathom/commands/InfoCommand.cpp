@@ -8,6 +8,7 @@
 #include "commands/CommandLine.h"
 #include "commands/Commands.h"
 #include "fathom/analysis/DepthProfile.h"
+#include "fathom/analysis/VolumeSummary.h"
 #include "fathom/core/Memory.h"
 #include "fathom/volume/Statistics.h"
 
@@ -56,52 +57,12 @@ void printDepthProfile(const std::vector<SliceStatistics>& profile, int channel)
   }
 }
 
-nlohmann::json statisticsJson(const Statistics& stats) {
-  nlohmann::json quantiles = nlohmann::json::object();
-  for (size_t index = 0; index < stats.levels.size(); ++index) {
-    char key[16];
-    std::snprintf(key, sizeof key, "p%g", stats.levels[index] * 100);
-    quantiles[key] = stats.quantiles[index];
-  }
-  return {{"min", stats.min}, {"max", stats.max}, {"mean", stats.mean}, {"std", stats.std},
-          {"quantiles", quantiles}, {"non_finite", stats.nonFiniteCount}};
-}
-
 int runInfo(const InfoArgs& args) {
   Volume volume = args.input.read();
   const Grid& grid = volume.grid();
 
-  // Statistics over all channels together, and per channel when there are several.
-  std::vector<float> all;
-  std::span<const float> values = volume.channel(0);
-  if (volume.channelCount() > 1) {
-    all.reserve(size_t(volume.voxelCount()) * size_t(volume.channelCount()));
-    for (int channel = 0; channel < volume.channelCount(); ++channel)
-      all.insert(all.end(), volume.channel(channel).begin(), volume.channel(channel).end());
-    values = all;
-  }
-  Statistics stats = computeStatistics(values);
-
-  nlohmann::json info;
-  info["file"] = args.input.path;
-  info["dims"] = {grid.dims.x, grid.dims.y, grid.dims.z};
-  info["type"] = std::string(toString(volume.storedType()));
-  info["spacing"] = {grid.spacing.x, grid.spacing.y, grid.spacing.z};
-  info["unit"] = grid.unit;
-  info["origin"] = {grid.origin.x, grid.origin.y, grid.origin.z};
-  info["direction"] = grid.direction;
-  info["channels"] = volume.channelCount();
-  // Keep the object alive: a range-for over items() of a temporary reads freed memory.
-  nlohmann::json summary = statisticsJson(stats);
-  for (auto& [key, value] : summary.items()) info[key] = value;
-  if (volume.channelCount() > 1) {
-    info["channel_stats"] = nlohmann::json::array();
-    for (int channel = 0; channel < volume.channelCount(); ++channel)
-      info["channel_stats"].push_back(statisticsJson(computeStatistics(volume.channel(channel))));
-  }
-  info["memory_bytes"] = volume.memoryBytes();
-  info["stored_bytes"] = volume.storedBytes();
-  info["metadata"] = volume.metadata;
+  Statistics stats = volumeStatistics(volume);
+  nlohmann::json info = volumeSummary(volume, args.input.path, stats);
   std::vector<SliceStatistics> profile;
   if (args.depthProfile) {
     profile = depthProfile(volume, args.channel);

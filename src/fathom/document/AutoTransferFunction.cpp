@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "fathom/analysis/Smoothing.h"
@@ -131,6 +132,26 @@ nlohmann::json toDocument(const AutoTransferFunction& transferFunction, const st
           {"steps", nlohmann::json::array({{{"op", "intensity_map"}, {"points", points}}})},
           {"coloring", coloringSettingsTable().write(transferFunction.coloring)},
           {"render", renderSettingsTable().write(transferFunction.render)}};
+}
+
+AutoTransferFunction autoTransferFunction(const Volume& volume, int channel, const IsovalueOptions& options,
+                                          const std::vector<int>& ranks) {
+  ScaleIsovalues scale = findIsovalues(volume, channel, options);
+  std::span<const float> values = volume.channel(channel);
+  // Finely binned (whole values for 8/16-bit data): the valleys between plateaus must not be
+  // blurred by the coarse bins of the boundary histogram.
+  Histogram density = computeHistogram(values, {.bins = 4096, .integerValues = holdsWholeNumbers(values)});
+  return buildAutoTransferFunction(scale, ranks, &density);
+}
+
+std::string describeAutoTransferFunction(const AutoTransferFunction& transferFunction) {
+  std::string description = "boundary iso-values";
+  for (const Isovalue& isovalue : transferFunction.isovalues) {
+    char text[96];
+    std::snprintf(text, sizeof text, " %.4g [%.4g, %.4g]", isovalue.value, isovalue.low, isovalue.high);
+    description += text;
+  }
+  return description;
 }
 
 }  // namespace fathom

@@ -5,6 +5,7 @@
 // layer per band.
 #include <nlohmann/json_fwd.hpp>
 
+#include <string>
 #include <vector>
 
 #include "fathom/analysis/BoundaryIsovalues.h"
@@ -27,6 +28,13 @@ struct AutoTransferFunction {
 // are no peaks.
 AutoTransferFunction buildAutoTransferFunction(const ScaleIsovalues& scale, const std::vector<int>& ranks,
                                                const Histogram* volumeHistogram = nullptr);
+
+// The whole analysis, as `fathom autotf` and the explorer run it: the boundary iso-values of
+// `channel` at scale `options.sigma`, and the volume's finely binned histogram for the valleys.
+AutoTransferFunction autoTransferFunction(const Volume& volume, int channel, const IsovalueOptions& options,
+                                          const std::vector<int>& ranks);
+// "boundary iso-values 20 [12, 31] ...": what a document made from it says of itself.
+std::string describeAutoTransferFunction(const AutoTransferFunction& transferFunction);
 
 // The transfer-function document: {"fathom": 1, "description", "steps": [intensity_map],
 // "coloring", "render"}.

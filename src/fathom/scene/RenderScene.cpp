@@ -4,25 +4,35 @@
 
 namespace fathom {
 
-RenderScene makeRenderScene(std::shared_ptr<const Volume> volume, const TransferFunction& transferFunction,
-                            const SessionOptions& options) {
-  RenderScene scene;
-  const int channelCount = volume->channelCount();
+void checkDocumentChannels(const TransferFunction& transferFunction, int channelCount) {
   for (size_t index = 0; index < transferFunction.channels.size(); ++index)
     if (int channel = transferFunction.channels[index].channel; channel >= channelCount)
       throw ParameterError::at("/channels/" + std::to_string(index) + "/channel",
                                "channel " + std::to_string(channel) + " does not exist (the volume has " +
                                    std::to_string(channelCount) + ")");
-  scene.session = std::make_unique<Session>(volume, transferFunction.chain(), options);
-  scene.settings = transferFunction.renderSettings();
+}
+
+std::vector<RenderChannel> renderChannels(Session& session, const TransferFunction& transferFunction) {
+  const int channelCount = session.volume().channelCount();
+  std::vector<RenderChannel> channels;
   for (int channel = 0; channel < channelCount; ++channel) {
     RenderChannel renderChannel;
     renderChannel.coloring = transferFunction.coloringFor(channel, channelCount);
-    SourceInfo source = scene.session->engine()->sourceInfo(channel);
+    SourceInfo source = session.engine()->sourceInfo(channel);
     renderChannel.fallbackRange = std::array<double, 2>{source.min, source.max};
-    renderChannel.field = scene.session->field(channel);
-    scene.channels.push_back(std::move(renderChannel));
+    renderChannel.field = session.field(channel);
+    channels.push_back(std::move(renderChannel));
   }
+  return channels;
+}
+
+RenderScene makeRenderScene(std::shared_ptr<const Volume> volume, const TransferFunction& transferFunction,
+                            const SessionOptions& options) {
+  checkDocumentChannels(transferFunction, volume->channelCount());
+  RenderScene scene;
+  scene.session = std::make_unique<Session>(volume, transferFunction.chain(), options);
+  scene.settings = transferFunction.renderSettings();
+  scene.channels = renderChannels(*scene.session, transferFunction);
   return scene;
 }
 

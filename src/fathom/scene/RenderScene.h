@@ -29,6 +29,14 @@ struct RenderScene {
   std::vector<RenderChannel> previewChannels() const;
 };
 
+// Throws ParameterError naming the JSON path for channels of the document that a volume with
+// `channelCount` channels does not have.
+void checkDocumentChannels(const TransferFunction& transferFunction, int channelCount);
+
+// One RenderChannel per channel of the session's volume: the session's current fields with the
+// document's colorings. The session's chain must already be the document's.
+std::vector<RenderChannel> renderChannels(Session& session, const TransferFunction& transferFunction);
+
 // Throws ParameterError naming the JSON path for bad coloring/render sections and for channels
 // the volume does not have.
 RenderScene makeRenderScene(std::shared_ptr<const Volume> volume, const TransferFunction& transferFunction,
