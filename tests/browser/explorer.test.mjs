@@ -1,0 +1,399 @@
+#!/usr/bin/env node
+// Browser tests of the explorer page against the real server:
+//   node tests/browser/explorer.test.mjs PATH/TO/fathom PATH/TO/VOLUME [--chromium /usr/bin/chromium]
+// Starts `fathom serve VOLUME --port 0 --no-browser`, drives headless Chromium through
+// playwright-core (the only dependency: `npm install` in tests/browser) and checks the page's
+// features, each as a named sub-test. Exit 0: all passed; 1: a failure; 77: skipped (no
+// playwright-core or no Chromium).
+
+import { spawn, execFile } from 'node:child_process';
+import fs from 'node:fs';
+import os from 'node:os';
+import path from 'node:path';
+import assert from 'node:assert/strict';
+
+const SKIP = 77;
+const argv = process.argv.slice(2);
+const positional = [];
+let chromiumPath = process.env.CHROMIUM || '/usr/bin/chromium';
+for (let i = 0; i < argv.length; i++) {
+  if (argv[i] === '--chromium') chromiumPath = argv[++i];
+  else positional.push(argv[i]);
+}
+if (positional.length < 2) {
+  console.error('usage: node explorer.test.mjs PATH/TO/fathom PATH/TO/VOLUME [--chromium PATH]');
+  process.exit(2);
+}
+const [fathom, volume] = positional.map((p) => path.resolve(p));
+
+let chromium;
+try {
+  ({ chromium } = await import('playwright-core'));
+} catch (e) {
+  console.log(`SKIP: playwright-core is not installed (run \`npm ci\` in tests/browser): ${e.message}`);
+  process.exit(SKIP);
+}
+if (!fs.existsSync(chromiumPath)) {
+  console.log(`SKIP: no Chromium at ${chromiumPath} (give --chromium PATH)`);
+  process.exit(SKIP);
+}
+for (const f of [fathom, volume]) {
+  if (!fs.existsSync(f)) {
+    console.error(`not found: ${f}`);
+    process.exit(2);
+  }
+}
+
+const tmp = fs.mkdtempSync(path.join(os.tmpdir(), 'fathom-browser-'));
+const started = Date.now();
+let server = null;
+let browser = null;
+
+function stopServer() {
+  if (server && server.exitCode === null && !server.killed) server.kill('SIGTERM');
+}
+process.on('exit', stopServer);
+for (const signal of ['SIGINT', 'SIGTERM']) process.on(signal, () => { stopServer(); process.exit(130); });
+
+/** Starts the server; resolves to the link it prints. */
+function startServer() {
+  return new Promise((resolve, reject) => {
+    server = spawn(fathom, ['serve', volume, '--port', '0', '--no-browser', '--root', tmp], { stdio: ['ignore', 'pipe', 'pipe'] });
+    let out = '', err = '';
+    const timer = setTimeout(() => reject(new Error(`fathom serve printed no link within 20 s; stdout: ${out} stderr: ${err}`)), 20000);
+    server.stdout.on('data', (d) => {
+      out += d;
+      const m = /fathom serve: open (http:\/\/\S+)/.exec(out);
+      if (m) { clearTimeout(timer); resolve(m[1]); }
+    });
+    server.stderr.on('data', (d) => { err += d; });
+    server.on('exit', (code) => { clearTimeout(timer); reject(new Error(`fathom serve exited (${code}) before printing a link: ${err}`)); });
+    server.on('error', (e) => { clearTimeout(timer); reject(e); });
+  });
+}
+
+function run(file, args) {
+  return new Promise((resolve, reject) => {
+    execFile(file, args, { timeout: 60000 }, (e, stdout, stderr) => (e ? reject(new Error(`${path.basename(file)} ${args.join(' ')}: ${stderr || e.message}`)) : resolve(stdout)));
+  });
+}
+
+// ---- a tiny runner ------------------------------------------------------------------------------
+
+const results = [];
+async function test(name, fn) {
+  const t0 = Date.now();
+  try {
+    await fn();
+    results.push({ name, ok: true });
+    console.log(`ok - ${name} (${Date.now() - t0} ms)`);
+  } catch (e) {
+    results.push({ name, ok: false, error: e });
+    console.log(`not ok - ${name} (${Date.now() - t0} ms)\n  ${String(e && e.stack ? e.stack : e).split('\n').slice(0, 6).join('\n  ')}`);
+  }
+}
+
+// ---- page helpers -----------------------------------------------------------------------------
+
+const VIEWPORT = '[data-testid="viewport"]';
+
+async function frameNumber(page) {
+  return Number(await page.getAttribute(VIEWPORT, 'data-frame')) || 0;
+}
+
+/** Waits for a full-quality image newer than frame `after`, with nothing more to render. */
+async function waitFull(page, after, what = 'a full-quality image') {
+  try {
+    await page.waitForFunction((n) => {
+      const img = document.querySelector('[data-testid="viewport"]');
+      return Number(img.dataset.frame) > n && img.dataset.quality === 'full' && img.dataset.busy === '0' && img.complete && img.naturalWidth > 0;
+    }, after, { timeout: 30000, polling: 50 });
+  } catch (e) {
+    const state = await page.evaluate(() => ({ ...document.querySelector('[data-testid="viewport"]').dataset, error: document.querySelector('[data-testid="error"]').textContent }));
+    throw new Error(`waiting for ${what} after frame ${after}: ${e.message.split('\n')[0]}; viewport state ${JSON.stringify(state)}`);
+  }
+  return frameNumber(page);
+}
+
+/** The viewport image's pixels: size, per-channel range and a 48x48 grey thumbnail. */
+function viewportPixels(page) {
+  return page.evaluate(async () => {
+    const img = document.querySelector('[data-testid="viewport"]');
+    await img.decode();
+    const c = document.createElement('canvas');
+    c.width = img.naturalWidth; c.height = img.naturalHeight;
+    const ctx = c.getContext('2d');
+    ctx.drawImage(img, 0, 0);
+    const d = ctx.getImageData(0, 0, c.width, c.height).data;
+    const lo = [255, 255, 255], hi = [0, 0, 0];
+    for (let i = 0; i < d.length; i += 4) for (let k = 0; k < 3; k++) { lo[k] = Math.min(lo[k], d[i + k]); hi[k] = Math.max(hi[k], d[i + k]); }
+    const t = document.createElement('canvas');
+    t.width = 48; t.height = 48;
+    const tctx = t.getContext('2d');
+    tctx.drawImage(img, 0, 0, 48, 48);
+    const td = tctx.getImageData(0, 0, 48, 48).data;
+    const thumb = [];
+    for (let i = 0; i < td.length; i += 4) thumb.push((td[i] + td[i + 1] + td[i + 2]) / 3);
+    return { width: c.width, height: c.height, lo, hi, thumb };
+  });
+}
+
+const thumbDiff = (a, b) => a.thumb.reduce((s, v, i) => s + Math.abs(v - b.thumb[i]), 0) / a.thumb.length;
+
+/** Mean absolute difference per channel between the viewport image and a PNG file. */
+function compareWithPng(page, file) {
+  const dataUrl = 'data:image/png;base64,' + fs.readFileSync(file).toString('base64');
+  return page.evaluate(async (src) => {
+    const view = document.querySelector('[data-testid="viewport"]');
+    const ref = new Image();
+    ref.src = src;
+    await Promise.all([ref.decode(), view.decode()]);
+    const pixels = (img) => {
+      const c = document.createElement('canvas');
+      c.width = img.naturalWidth; c.height = img.naturalHeight;
+      const ctx = c.getContext('2d');
+      ctx.drawImage(img, 0, 0);
+      return ctx.getImageData(0, 0, c.width, c.height).data;
+    };
+    if (ref.naturalWidth !== view.naturalWidth || ref.naturalHeight !== view.naturalHeight) {
+      return { sizeMismatch: [view.naturalWidth, view.naturalHeight, ref.naturalWidth, ref.naturalHeight] };
+    }
+    const a = pixels(view), b = pixels(ref);
+    const sum = [0, 0, 0];
+    let lit = 0;
+    for (let i = 0; i < a.length; i += 4) {
+      for (let k = 0; k < 3; k++) sum[k] += Math.abs(a[i + k] - b[i + k]);
+      if (b[i] + b[i + 1] + b[i + 2] > 30) lit++;
+    }
+    const n = a.length / 4;
+    return { mad: sum.map((s) => s / n), litFraction: lit / n };
+  }, dataUrl);
+}
+
+function pngSize(file) {
+  const b = fs.readFileSync(file);
+  assert.ok(b.length > 24 && b.toString('latin1', 1, 4) === 'PNG', `${file} is not a PNG (starts with ${b.subarray(0, 8).toString('hex')})`);
+  assert.equal(b.toString('latin1', 12, 16), 'IHDR', 'the PNG has no IHDR first');
+  return [b.readUInt32BE(16), b.readUInt32BE(20)];
+}
+
+// ---- the tests --------------------------------------------------------------------------------
+
+let failedToStart = null;
+try {
+  const link = await startServer();
+  const url = new URL(link);
+  const origin = url.origin;
+  const token = url.searchParams.get('token');
+  const apiGet = async (p) => {
+    const r = await fetch(origin + p, { headers: { 'X-Fathom-Token': token } });
+    assert.equal(r.status, 200, `GET ${p}: ${r.status} ${await r.clone().text()}`);
+    return r.json();
+  };
+  const apiPut = async (p, body) => {
+    const r = await fetch(origin + p, { method: 'PUT', headers: { 'X-Fathom-Token': token, 'Content-Type': 'application/json' }, body: JSON.stringify(body) });
+    assert.equal(r.status, 200, `PUT ${p}: ${r.status} ${await r.clone().text()}`);
+    return r.json();
+  };
+
+  await test('without the token the server refuses (403)', async () => {
+    for (const p of ['/', '/api/volume', '/api/document', '/ui/app.js']) {
+      const r = await fetch(origin + p);
+      assert.equal(r.status, 403, `GET ${p} without a token answered ${r.status}`);
+    }
+    const r = await fetch(origin + '/api/volume?token=' + '0'.repeat(32));
+    assert.equal(r.status, 403, `a wrong token answered ${r.status}`);
+  });
+
+  browser = await chromium.launch({ executablePath: chromiumPath, args: ['--no-sandbox'] });
+  const context = await browser.newContext({ viewport: { width: 1180, height: 760 }, acceptDownloads: true, deviceScaleFactor: 1 });
+  const page = await context.newPage();
+  const pageErrors = [];
+  page.on('pageerror', (e) => pageErrors.push(e.message));
+  page.on('dialog', (d) => d.dismiss());
+
+  let frame = 0;
+  await test('the page opens with the token and shows a non-empty image', async () => {
+    await page.goto(link);
+    await page.waitForSelector('body[data-ready="1"]', { timeout: 30000 });
+    frame = await waitFull(page, 0, 'the first image');
+    const px = await viewportPixels(page);
+    assert.ok(px.width > 100 && px.height > 100, `the image is ${px.width}x${px.height}`);
+    const spread = Math.max(...px.hi.map((h, k) => h - px.lo[k]));
+    assert.ok(spread > 40, `the image is (nearly) one color: channel ranges ${JSON.stringify([px.lo, px.hi])}`);
+    const ops = await page.$$eval('[data-testid="add-step"] option[value]:not([value=""])', (o) => o.map((x) => x.value));
+    const schema = await apiGet('/api/schema');
+    assert.deepEqual(ops.sort(), schema.operations.map((o) => o.name).sort(), 'add-step does not list every operation of the schema');
+    assert.equal(await page.textContent('[data-testid="error"]'), '', 'the error bar shows something');
+  });
+
+  await test('dragging the viewport changes the view and the image', async () => {
+    const before = await viewportPixels(page);
+    const viewBefore = JSON.parse(await page.getAttribute(VIEWPORT, 'data-view'));
+    const box = await page.locator('[data-testid="viewport-area"]').boundingBox();
+    const x = box.x + box.width / 2, y = box.y + box.height / 2;
+    await page.mouse.move(x, y);
+    await page.mouse.down();
+    for (let i = 1; i <= 8; i++) { await page.mouse.move(x + i * 14, y + i * 4); await page.waitForTimeout(25); }
+    await page.mouse.up();
+    frame = await waitFull(page, frame, 'the image after the drag');
+    const viewAfter = JSON.parse(await page.getAttribute(VIEWPORT, 'data-view'));
+    assert.notEqual(viewAfter.azimuth, viewBefore.azimuth, 'the azimuth did not change');
+    const after = await viewportPixels(page);
+    const d = thumbDiff(before, after);
+    assert.ok(d > 2, `the image hardly changed (mean difference ${d.toFixed(2)} levels)`);
+  });
+
+  let docBeforeSlider = null;
+  await test('adding a step from the schema (gaussian) adds it to the list and the document', async () => {
+    await page.selectOption('[data-testid="add-step"]', 'gaussian');
+    await page.waitForSelector('[data-testid="step-0"][data-op="gaussian"]', { timeout: 10000 });
+    frame = await waitFull(page, frame, 'the image with the gaussian');
+    const doc = await apiGet('/api/document');
+    assert.ok(Array.isArray(doc.steps) && doc.steps.length === 1 && doc.steps[0].op === 'gaussian', `GET /api/document steps: ${JSON.stringify(doc.steps)}`);
+    assert.ok(await page.isVisible('[data-testid="step-0"] [data-testid="param-gaussian-sigma"] input[type="range"]'), 'no sigma slider');
+    docBeforeSlider = doc;
+  });
+
+  await test('moving a parameter slider changes the document and the image', async () => {
+    const before = await viewportPixels(page);
+    const slider = page.locator('[data-testid="step-0"] [data-testid="param-gaussian-sigma"] input[type="range"]');
+    const box = await slider.boundingBox();
+    // Press on the thumb's side of the track and drag right: input events (previews), then change.
+    await page.mouse.move(box.x + box.width * 0.45, box.y + box.height / 2);
+    await page.mouse.down();
+    for (let i = 1; i <= 6; i++) { await page.mouse.move(box.x + box.width * (0.45 + i * 0.05), box.y + box.height / 2); await page.waitForTimeout(30); }
+    await page.mouse.up();
+    frame = await waitFull(page, frame, 'the image after the slider');
+    const doc = await apiGet('/api/document');
+    const sigma = doc.steps[0].sigma;
+    assert.ok(typeof sigma === 'number' && sigma > 1.5, `the document's sigma is ${sigma} after moving the slider right`);
+    const shown = Number(await slider.locator('xpath=..').locator('input[type="number"]').inputValue());
+    assert.ok(Math.abs(shown - sigma) < 1e-3 * Math.max(1, sigma), `the number field shows ${shown}, the document ${sigma}`);
+    const after = await viewportPixels(page);
+    const d = thumbDiff(before, after);
+    assert.ok(d > 0.5, `the image hardly changed with sigma ${sigma} (mean difference ${d.toFixed(2)})`);
+  });
+
+  await test('undo restores the previous document', async () => {
+    await page.click('[data-testid="undo"]');
+    await page.waitForFunction(() => !document.querySelector('[data-testid="step-0"] [data-testid="param-gaussian-sigma"] input[type="number"]') ||
+      document.querySelector('[data-testid="step-0"] [data-testid="param-gaussian-sigma"] input[type="number"]').value === '1', null, { timeout: 10000 });
+    frame = await waitFull(page, frame, 'the image after undo');
+    const doc = await apiGet('/api/document');
+    assert.deepEqual(doc.steps, docBeforeSlider.steps, 'the steps after undo are not those before the slider moved');
+    // Ctrl+Z once more removes the step, Ctrl+Shift+Z brings it back.
+    await page.locator('[data-testid="viewport-area"]').focus();
+    await page.keyboard.press('Control+z');
+    await page.waitForFunction(() => !document.querySelector('[data-testid="step-0"]'), null, { timeout: 10000 });
+    await page.keyboard.press('Control+Shift+z');
+    await page.waitForSelector('[data-testid="step-0"][data-op="gaussian"]', { timeout: 10000 });
+    frame = await waitFull(page, frame, 'the image after redo');
+    const redone = await apiGet('/api/document');
+    assert.deepEqual(redone.steps, docBeforeSlider.steps, 'redo did not bring the step back');
+  });
+
+  await test('a bad parameter value is shown next to that parameter', async () => {
+    await page.selectOption('[data-testid="add-step"]', 'median');
+    await page.waitForSelector('[data-testid="step-1"][data-op="median"]', { timeout: 10000 });
+    frame = await waitFull(page, frame, 'the image with the median');
+    const field = page.locator('[data-testid="step-1"] [data-testid="param-median-size"] input[type="number"]');
+    await field.fill('4');
+    await field.press('Enter');
+    await field.blur();
+    const message = page.locator('[data-testid="step-1"] [data-testid="field-error"]');
+    await message.waitFor({ timeout: 10000 });
+    const text = await message.textContent();
+    assert.match(text, /odd|size/i, `the message in place says: ${text}`);
+    const doc = await apiGet('/api/document');
+    assert.ok(!doc.steps[1].size || doc.steps[1].size === 3, `the server took the bad size: ${JSON.stringify(doc.steps[1])}`);
+    assert.notEqual(await page.textContent('[data-testid="error"]'), '', 'the error bar is empty');
+    await page.click('[data-testid="step-1-remove"]');
+    await page.waitForFunction(() => !document.querySelector('[data-testid="step-1"]'), null, { timeout: 10000 });
+    frame = await waitFull(page, frame, 'the image without the median');
+  });
+
+  await test('clicking a boundary peak adds a surface layer', async () => {
+    const peak = page.locator('[data-testid="boundary-peak-0"]');
+    await peak.waitFor({ timeout: 15000 });
+    const value = Number(await peak.getAttribute('data-value'));
+    await peak.click();
+    await page.waitForSelector('[data-testid="layer-0"]', { timeout: 10000 });
+    frame = await waitFull(page, frame, 'the image with the layer');
+    const doc = await apiGet('/api/document');
+    const layers = doc.coloring && doc.coloring.layers;
+    assert.ok(Array.isArray(layers) && layers.length === 1, `coloring.layers: ${JSON.stringify(layers)}`);
+    assert.ok(Math.abs(layers[0].center - value) < 1e-6 * Math.max(1, Math.abs(value)), `the layer's center ${layers[0].center} is not the peak's value ${value}`);
+    assert.ok(layers[0].low <= layers[0].center && layers[0].center <= layers[0].high && layers[0].surface === true, `layer ${JSON.stringify(layers[0])}`);
+  });
+
+  await test('a snapshot downloads a PNG of the requested size', async () => {
+    const [w, h] = (await page.getAttribute(VIEWPORT, 'data-size')).split('x').map(Number);
+    await page.selectOption('[data-testid="snapshot-scale"]', '2');
+    const [download] = await Promise.all([page.waitForEvent('download', { timeout: 30000 }), page.click('[data-testid="snapshot"]')]);
+    const file = path.join(tmp, 'snapshot.png');
+    await download.saveAs(file);
+    assert.deepEqual(pngSize(file), [2 * w, 2 * h], `the snapshot of a ${w}x${h} view at 2x`);
+    await page.selectOption('[data-testid="snapshot-scale"]', '1');
+  });
+
+  await test('a reload restores the document and the view from the URL', async () => {
+    // A distinct view: orthographic, another angle, zoomed (keyboard shortcuts).
+    await page.locator('[data-testid="viewport-area"]').focus();
+    await page.keyboard.press('p');
+    await page.keyboard.press('ArrowUp');
+    await page.keyboard.press('+');
+    frame = await waitFull(page, frame, 'the image in the new view');
+    const view = JSON.parse(await page.getAttribute(VIEWPORT, 'data-view'));
+    assert.equal(view.perspective, false, 'P did not switch to orthographic');
+    const doc = await apiGet('/api/document');
+    await page.waitForFunction(() => location.hash.startsWith('#s='), null, { timeout: 5000 });
+    await page.waitForTimeout(400); // the hash is written after a short debounce
+    // The server forgets the document; the page must bring it back from its URL.
+    await apiPut('/api/document', { fathom: 1, steps: [] });
+    await page.reload();
+    await page.waitForSelector('body[data-ready="1"]', { timeout: 30000 });
+    frame = await waitFull(page, 0, 'the image after the reload');
+    const restoredView = JSON.parse(await page.getAttribute(VIEWPORT, 'data-view'));
+    for (const k of ['azimuth', 'elevation', 'zoom', 'perspective']) assert.deepEqual(restoredView[k], view[k], `view.${k} after the reload`);
+    assert.deepEqual(restoredView.pan, view.pan, 'view.pan after the reload');
+    const restored = await apiGet('/api/document');
+    assert.deepEqual(restored.steps, doc.steps, 'the steps after the reload');
+    assert.deepEqual(restored.coloring && restored.coloring.layers, doc.coloring && doc.coloring.layers, 'the layers after the reload');
+    assert.ok(await page.isVisible('[data-testid="step-0"][data-op="gaussian"]'), 'the step list after the reload');
+    assert.ok(await page.isVisible('[data-testid="layer-0"]'), 'the layer list after the reload');
+  });
+
+  await test('the full-quality viewport image matches `fathom render` of the same document and view', async () => {
+    frame = await waitFull(page, frame - 1, 'a still image');
+    const view = JSON.parse(await page.getAttribute(VIEWPORT, 'data-view'));
+    const [w, h] = (await page.getAttribute(VIEWPORT, 'data-size')).split('x').map(Number);
+    const doc = await apiGet('/api/document');
+    const docFile = path.join(tmp, 'page-document.json');
+    fs.writeFileSync(docFile, JSON.stringify(doc, null, 1));
+    const ref = path.join(tmp, 'ref.png');
+    await run(fathom, ['render', volume, '--tf', docFile, '--size', `${w}x${h}`, '--azimuth', String(view.azimuth), '--elevation', String(view.elevation),
+      '--zoom', String(view.zoom), '--pan', view.pan.join(','), '--projection', view.perspective ? 'perspective' : 'orthographic', '-o', ref, '--force']);
+    const cmp = await compareWithPng(page, ref);
+    assert.ok(!cmp.sizeMismatch, `sizes differ (viewport ${cmp.sizeMismatch && cmp.sizeMismatch.slice(0, 2)}, reference ${cmp.sizeMismatch && cmp.sizeMismatch.slice(2)})`);
+    assert.ok(cmp.litFraction > 0.02, `the reference is nearly empty (${(cmp.litFraction * 100).toFixed(1)}% lit): nothing to compare`);
+    const worst = Math.max(...cmp.mad);
+    console.log(`  # mean absolute difference per channel: ${cmp.mad.map((x) => x.toFixed(3)).join(', ')} (${w}x${h}, ${(cmp.litFraction * 100).toFixed(0)}% lit)`);
+    assert.ok(worst < 3, `the viewport differs from fathom render by ${cmp.mad.map((x) => x.toFixed(2)).join(', ')} levels per channel`);
+  });
+
+  await test('no uncaught errors in the page', async () => {
+    assert.deepEqual(pageErrors, [], 'page errors');
+  });
+} catch (e) {
+  failedToStart = e;
+  console.log(`not ok - setup\n  ${e.stack || e}`);
+} finally {
+  if (browser) await browser.close().catch(() => {});
+  stopServer();
+  fs.rmSync(tmp, { recursive: true, force: true });
+}
+
+const failed = results.filter((r) => !r.ok);
+console.log(`# ${results.length - failed.length}/${results.length} passed in ${((Date.now() - started) / 1000).toFixed(1)} s${failedToStart ? ' (setup failed)' : ''}`);
+process.exit(failed.length || failedToStart ? 1 : 0);
