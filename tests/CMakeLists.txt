@@ -5,13 +5,14 @@ include(GoogleTest)
 get_filename_component(FATHOM_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data" ABSOLUTE)
 
 # One test binary per architectural area, so a broken area does not stop the others from building.
-foreach(area core io ops pipeline render analysis document cli)
+foreach(area core io ops pipeline render analysis document server cli)
   file(GLOB_RECURSE area_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/*.cpp)
   if(area_sources)
     add_executable(fathom_tests_${area} ${area_sources} ${CMAKE_CURRENT_SOURCE_DIR}/support/TestData.cpp
       ${CMAKE_CURRENT_SOURCE_DIR}/support/ImageCompare.cpp)
     target_include_directories(fathom_tests_${area} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
-    target_link_libraries(fathom_tests_${area} PRIVATE fathom GTest::gtest_main nlohmann_json::nlohmann_json)
+    target_link_libraries(fathom_tests_${area} PRIVATE fathom GTest::gtest_main nlohmann_json::nlohmann_json
+      PkgConfig::HTTPLIB)
     target_compile_definitions(fathom_tests_${area} PRIVATE
       FATHOM_SHARED_DATA="${FATHOM_SHARED_DATA}"
       FATHOM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

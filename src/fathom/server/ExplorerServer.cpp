@@ -1,6 +1,7 @@
 #include "fathom/server/ExplorerServer.h"
 
 #include <httplib.h>
+#include <sys/socket.h>
 
 #include <charconv>
 #include <chrono>
@@ -84,7 +85,8 @@ std::string formatRange(double value, int64_t low, int64_t high) {
 
 void sendJson(Response& response, int status, const json& body) {
   response.status = status;
-  response.set_content(body.dump(), "application/json");
+  // Messages may quote what a client sent, which need not be UTF-8.
+  response.set_content(body.dump(-1, ' ', false, json::error_handler_t::replace), "application/json");
 }
 
 void sendError(Response& response, int status, const std::string& message, const std::string& path = "") {
@@ -174,6 +176,7 @@ struct ExplorerServer::State {
   httplib::Server http;
   EventStream events;
   bool bound = false;
+  int listeningSocket = -1;
 
   std::mutex explorationMutex;  // guards exploration (each request keeps the one it started with)
   std::shared_ptr<Exploration> exploration;
@@ -467,6 +470,11 @@ ExplorerServer::ExplorerServer(ServerOptions options) : state_(std::make_unique<
   State& state = *state_;
   if (!state.roots.files().empty()) state.open(state.roots.files().front());
   state.http.set_payload_max_length(state.options.maxBodyBytes);
+  state.http.set_socket_options([&state](socket_t socket) {
+    int yes = 1;
+    ::setsockopt(socket, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
+    state.listeningSocket = socket;
+  });
   state.http.set_keep_alive_timeout(3);
   size_t workers = size_t(std::max(2, state.options.workers));
   state.http.new_task_queue = [workers] { return new BoundedTaskQueue(workers, workers * 4); };
@@ -484,6 +492,9 @@ int ExplorerServer::bind() {
   } else if (!state.http.bind_to_port("127.0.0.1", port)) {
     throw IoError("fathom serve: port " + std::to_string(port) + " on 127.0.0.1 is in use (try --port 0 for a free one)");
   }
+  // Debian's httplib listens with a backlog of 5: dozens of clients connecting at once would see
+  // resets. On Linux, listen() again on the bound socket only raises the backlog.
+  if (state.listeningSocket >= 0) ::listen(state.listeningSocket, SOMAXCONN);
   state.access.setPort(port);
   state.bound = true;
   return port;
