@@ -27,6 +27,7 @@ demo: build
 # Benchmarks (not part of the tests): each compares with its peers in the same run and prints ratios.
 bench: build
 	$(BUILD)/bench/bench_engine
+	$(BUILD)/bench/bench_serve
 	./scripts/bench-first-image.sh
 	./scripts/bench-ops.sh
 	./scripts/bench-render.sh

@@ -1,6 +1,8 @@
 #include "fathom/server/ExplorerServer.h"
 
 #include <httplib.h>
+#include <netinet/in.h>
+#include <netinet/tcp.h>
 #include <sys/socket.h>
 
 #include <charconv>
@@ -473,6 +475,9 @@ ExplorerServer::ExplorerServer(ServerOptions options) : state_(std::make_unique<
   state.http.set_socket_options([&state](socket_t socket) {
     int yes = 1;
     ::setsockopt(socket, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
+    // Headers and body go out in separate writes; with Nagle's algorithm the body waits for the
+    // client's delayed ACK, 40 ms per image. Accepted sockets inherit this on Linux.
+    ::setsockopt(socket, IPPROTO_TCP, TCP_NODELAY, &yes, sizeof yes);
     state.listeningSocket = socket;
   });
   state.http.set_keep_alive_timeout(3);
