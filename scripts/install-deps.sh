@@ -8,12 +8,25 @@ packages=(
   nlohmann-json3-dev libcli11-dev libtbb-dev libpugixml-dev libgdcm-dev libcpp-httplib-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-numpy python3-scipy
+  chromium
 )
+# The explorer's browser tests: Node.js (any packaging of it; Debian's when there is none) drives
+# Debian's Chromium through playwright-core, the one npm package, pinned in tests/browser.
+if ! command -v node >/dev/null 2>&1 || ! command -v npm >/dev/null 2>&1; then packages+=(nodejs npm); fi
 missing=()
 for package in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$package" 2>/dev/null | grep -q "install ok installed" || missing+=("$package")
 done
-if ((${#missing[@]} == 0)); then exit 0; fi
+browser_packages() {
+  local here
+  here="$(cd "$(dirname "$0")/.." && pwd)/tests/browser"
+  if [[ ! -d "$here/node_modules/playwright-core" ]] && command -v npm >/dev/null 2>&1; then
+    echo "Installing the browser tests' npm packages (tests/browser)"
+    npm ci --prefix "$here" --no-audit --no-fund --loglevel=error ||
+      echo "warning: npm ci failed in tests/browser: the browser tests will report themselves skipped" >&2
+  fi
+}
+if ((${#missing[@]} == 0)); then browser_packages; exit 0; fi
 echo "Installing: ${missing[*]}"
 if [[ $(id -u) -ne 0 ]]; then
   if command -v sudo >/dev/null 2>&1; then SUDO=sudo; else
@@ -23,3 +36,4 @@ else SUDO=""; fi
 export DEBIAN_FRONTEND=noninteractive
 $SUDO apt-get update -q || true
 $SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"
+browser_packages

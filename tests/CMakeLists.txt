@@ -31,3 +31,15 @@ add_test(NAME generated_references_are_current
          COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/update-generated.py --check $<TARGET_FILE:fathom_app>)
 add_test(NAME layers_include_only_lower_layers
          COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check-layers.py)
+
+# The explorer page in a real browser: Node.js drives Debian's Chromium through playwright-core
+# (scripts/install-deps.sh installs both); without them the test reports itself skipped.
+find_program(FATHOM_NODE node)
+if(FATHOM_NODE)
+  add_test(NAME browser_explorer
+           COMMAND ${FATHOM_NODE} ${PROJECT_SOURCE_DIR}/tests/browser/explorer.test.mjs $<TARGET_FILE:fathom_app>
+                   ${PROJECT_SOURCE_DIR}/data/ct-head.nii.gz)
+  set_tests_properties(browser_explorer PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+else()
+  message(STATUS "node not found: the browser tests are not registered")
+endif()
