@@ -59,10 +59,20 @@ function progress(fraction, label) {
 
 function currentDoc() { return state.draft || state.doc; }
 
+/** Slider spans of intensities for the steps' parameters: the volume's value range. */
+function stepHints() {
+  const h = state.histogram.original;
+  return { intensity: h ? [h.low, h.high] : [state.volume?.min ?? 0, state.volume?.max ?? 1] };
+}
+
+/** ... and for the coloring's and render's: the coloring's range, else the processed values' range. */
 function hints() {
+  return { intensity: state.doc ? opacityDomain(state.doc) : processedRange() };
+}
+
+function processedRange() {
   const h = state.histogram.processed || state.histogram.original;
-  const lo = h ? h.low : state.volume?.min ?? 0, hi = h ? h.high : state.volume?.max ?? 1;
-  return { intensity: [lo, hi] };
+  return h ? [h.low, h.high] : [state.volume?.min ?? 0, state.volume?.max ?? 1];
 }
 
 /** A change in progress (a slider moving): rendered as a preview, not recorded. */
@@ -153,7 +163,7 @@ function refreshPanels(doc, source) {
 function opacityDomain(doc) {
   const r = doc.coloring && doc.coloring.range;
   if (Array.isArray(r) && r.length === 2 && r[1] > r[0]) return r;
-  return hints().intensity;
+  return processedRange();
 }
 
 function withKey(doc, section, key, value) {
@@ -243,7 +253,14 @@ async function loadOriginalHistogram() {
 async function loadProcessedHistogram() {
   try {
     const h = await api.get('/api/histogram', { channel: 0, processed: 1, bins: 256 });
+    const domainBefore = JSON.stringify(opacityDomain(state.doc));
     state.histogram.processed = h;
+    // The sliders of intensities follow the processed value range (unless a slider is moving).
+    if (JSON.stringify(opacityDomain(state.doc)) !== domainBefore && !state.draft) {
+      buildRenderForm(state.doc.render || {});
+      buildColoringForm(state.doc.coloring || {});
+      layers.show((state.doc.coloring || {}).layers || []);
+    }
     histPanel.set(undefined, h);
     opacity.set({ histogram: h, domain: opacityDomain(state.doc) });
   } catch (e) { showError(e, 'processed histogram'); }
@@ -414,8 +431,12 @@ function connectEvents() {
   source.addEventListener('progress', (e) => {
     try {
       const p = JSON.parse(e.data);
-      if (typeof p.fraction === 'number' && p.fraction < 1) progress(p.fraction, `${p.task || 'working'} ${Math.round(p.fraction * 100)}%`);
-      else progress(null);
+      if (typeof p.fraction === 'number' && p.fraction < 1) {
+        progress(p.fraction, `${p.task || 'working'} ${Math.round(p.fraction * 100)}%…`);
+      } else {
+        progress(null);
+        if ($('status').textContent.endsWith('%…')) setStatus(`${p.task || 'work'} done`);
+      }
     } catch { /* ignore malformed events */ }
   });
   source.addEventListener('document', (e) => {
@@ -509,7 +530,7 @@ async function main() {
 
   chain = new ChainEditor({
     list: $('step-list'), addSelect: $('add-step'), operations: schema.operations,
-    getVolume: () => state.volume, getHints: hints, getSteps: () => state.doc.steps || [],
+    getVolume: () => state.volume, getHints: stepHints, getSteps: () => state.doc.steps || [],
     onInput: (steps) => preview({ ...state.doc, steps }),
     onCommit: (steps, label, extra = {}) => {
       const next = { ...clone(state.doc), steps };

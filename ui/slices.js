@@ -57,7 +57,7 @@ export class SlicePanel {
       // The frame keeps the slice image's physical aspect ratio.
       const { h, v } = LAYOUT[axis];
       const ratio = (this.dims[h] * this.spacing[h]) / (this.dims[v] * this.spacing[v]);
-      for (const view of Object.values(r.views)) view.frame.style.aspectRatio = String(ratio);
+      for (const view of Object.values(r.views)) { view.frame.style.aspectRatio = String(ratio); view.frame.style.setProperty('--ratio', String(ratio)); }
     });
     this.refresh();
   }

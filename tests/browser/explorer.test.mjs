@@ -210,7 +210,25 @@ try {
   const page = await context.newPage();
   const pageErrors = [];
   page.on('pageerror', (e) => pageErrors.push(e.message));
-  page.on('dialog', (d) => d.dismiss());
+  // Dialogs (save's prompt and overwrite question): answered from this queue, else dismissed.
+  const dialogAnswers = [];
+  const dialogsSeen = [];
+  page.on('dialog', (d) => {
+    dialogsSeen.push(`${d.type()}: ${d.message()}`);
+    const answer = dialogAnswers.shift();
+    if (answer === undefined || answer === false) d.dismiss(); else d.accept(answer === true ? undefined : answer);
+  });
+  const docNow = () => apiGet('/api/document');
+  const waitDoc = async (predicate, what) => {
+    const t0 = Date.now();
+    let doc;
+    while (Date.now() - t0 < 10000) {
+      doc = await docNow();
+      if (predicate(doc)) return doc;
+      await new Promise((r) => setTimeout(r, 100));
+    }
+    throw new Error(`the server's document never showed ${what}: ${JSON.stringify(doc).slice(0, 400)}`);
+  };
 
   let frame = 0;
   await test('the page opens with the token and shows a non-empty image', async () => {
@@ -242,6 +260,59 @@ try {
     const after = await viewportPixels(page);
     const d = thumbDiff(before, after);
     assert.ok(d > 2, `the image hardly changed (mean difference ${d.toFixed(2)} levels)`);
+  });
+
+  await test('a render setting generated from the schema (mode) changes the document and the image; Ctrl+Z undoes it', async () => {
+    const before = await viewportPixels(page);
+    const select = page.locator('[data-testid="render-settings"] [data-key="mode"] select');
+    const modes = await select.locator('option').evaluateAll((o) => o.map((x) => x.value));
+    const schema = await apiGet('/api/schema');
+    assert.deepEqual(modes, schema.settings.render.find((s) => s.key === 'mode').choices, 'the mode choices are not the schema\'s');
+    await select.selectOption('mip');
+    await waitDoc((d) => d.render && d.render.mode === 'mip', 'render.mode = mip');
+    frame = await waitFull(page, frame, 'the MIP image');
+    const after = await viewportPixels(page);
+    assert.ok(thumbDiff(before, after) > 1, `the MIP image looks like the DVR one (difference ${thumbDiff(before, after).toFixed(2)})`);
+    await page.locator('[data-testid="viewport-area"]').focus();
+    await page.keyboard.press('Control+z');
+    await waitDoc((d) => !d.render || d.render.mode !== 'mip', 'the mode undone');
+    frame = await waitFull(page, frame, 'the image after undoing the mode');
+    assert.equal(await select.inputValue(), 'dvr', 'the mode select after undo');
+  });
+
+  await test('the colormap picker shows every colormap of the schema and sets one', async () => {
+    await page.click('[data-testid="colormap"]');
+    const names = await page.$$eval('[data-testid^="colormap-option-"]', (o) => o.map((x) => x.dataset.value));
+    const schema = await apiGet('/api/schema');
+    assert.deepEqual(names, schema.settings.coloring.find((s) => s.key === 'colormap').choices, 'the picker\'s colormaps');
+    await page.click('[data-testid="colormap-option-viridis"]');
+    await waitDoc((d) => d.coloring && d.coloring.colormap === 'viridis', 'coloring.colormap = viridis');
+    frame = await waitFull(page, frame, 'the viridis image');
+    const px = await viewportPixels(page);
+    assert.ok(px.hi[1] - px.lo[1] > 40 && Math.abs(px.hi[0] - px.hi[2]) + Math.abs(px.hi[1] - px.hi[0]) > 0, 'the viridis image is grey');
+    assert.equal(await page.getAttribute('[data-testid="colormap"]', 'data-value'), 'viridis');
+  });
+
+  await test('the opacity editor adds a point (click), moves it (drag) and deletes it (double-click)', async () => {
+    const canvas = page.locator('[data-testid="opacity-editor"]');
+    const box = await canvas.boundingBox();
+    const x = box.x + box.width * 0.5, y = box.y + box.height * 0.3;
+    await page.mouse.click(x, y);
+    let doc = await waitDoc((d) => d.coloring && Array.isArray(d.coloring.opacity_points) && d.coloring.opacity_points.length === 3, 'three opacity points');
+    const added = doc.coloring.opacity_points[1];
+    assert.ok(added[1] > 0.5 && added[1] < 0.95, `the added point's opacity ${added[1]} (clicked at 30% from the top)`);
+    frame = await waitFull(page, frame, 'the image with the new opacity');
+    await page.mouse.move(x, y);
+    await page.mouse.down();
+    for (let i = 1; i <= 5; i++) { await page.mouse.move(x + i * 4, y + i * 8); await page.waitForTimeout(20); }
+    await page.mouse.up();
+    doc = await waitDoc((d) => d.coloring.opacity_points.length === 3 && d.coloring.opacity_points[1][1] < added[1] - 0.1, 'the point moved down');
+    const moved = doc.coloring.opacity_points[1];
+    assert.ok(moved[0] > added[0], 'the point did not move right');
+    frame = await waitFull(page, frame, 'the image after the drag');
+    await page.mouse.dblclick(x + 20, y + 40);
+    await waitDoc((d) => d.coloring.opacity_points.length === 2, 'the point deleted');
+    frame = await waitFull(page, frame, 'the image after the deletion');
   });
 
   let docBeforeSlider = null;
@@ -337,6 +408,79 @@ try {
     await page.selectOption('[data-testid="snapshot-scale"]', '1');
   });
 
+  await test('clicking a slice moves the other two slices there', async () => {
+    const img = page.locator('[data-testid="slice-z-original"]');
+    await img.scrollIntoViewIfNeeded();
+    const box = await img.boundingBox();
+    const vol = await apiGet('/api/volume');
+    await page.mouse.click(box.x + box.width * 0.25, box.y + box.height * 0.75);
+    const expectX = Math.floor(0.25 * vol.dims[0]), expectY = Math.floor(0.75 * vol.dims[1]);
+    // Within two screen pixels of the click (a pixel of this small image spans more than one voxel).
+    const tol = Math.max(1, Math.ceil(2 * Math.max(vol.dims[0] / box.width, vol.dims[1] / box.height)));
+    const near = (a, b) => Math.abs(Number(a) - b) <= tol;
+    try {
+      await page.waitForFunction(([x, y, t]) => {
+        const ix = Number(document.querySelector('[data-testid="slice-x-original"]').dataset.index);
+        const iy = Number(document.querySelector('[data-testid="slice-y-processed"]').dataset.index);
+        return Math.abs(ix - x) <= t && Math.abs(iy - y) <= t;
+      }, [expectX, expectY, tol], { timeout: 10000 });
+    } catch (e) {
+      const shown = await page.evaluate(() => ['x', 'y', 'z'].map((a) => [document.querySelector(`[data-testid="slice-index-${a}"]`).value, document.querySelector(`[data-testid="slice-${a}-original"]`).dataset.index]));
+      throw new Error(`clicked at x ${expectX}, y ${expectY} (±${tol}); sliders and images show ${JSON.stringify(shown)}`);
+    }
+    assert.ok(near(await page.inputValue('[data-testid="slice-index-x"]'), expectX), 'the x slider');
+    assert.ok(near(await page.inputValue('[data-testid="slice-index-y"]'), expectY), 'the y slider');
+    const z = await page.evaluate(() => { const i = document.querySelector('[data-testid="slice-x-processed"]'); return [i.naturalWidth, i.naturalHeight]; });
+    assert.ok(z[0] > 10 && z[1] > 10, `the x slice image is ${z}`);
+  });
+
+  await test('? shows the help overlay, Escape hides it', async () => {
+    await page.locator('[data-testid="viewport-area"]').focus();
+    await page.keyboard.press('?');
+    assert.ok(await page.isVisible('[data-testid="help"]'), 'no help after ?');
+    await page.keyboard.press('Escape');
+    assert.ok(!(await page.isVisible('[data-testid="help"]')), 'the help stays after Escape');
+  });
+
+  await test('the document downloads as JSON and uploads back (undoable)', async () => {
+    const [download] = await Promise.all([page.waitForEvent('download', { timeout: 10000 }), page.click('[data-testid="doc-download"]')]);
+    const file = path.join(tmp, 'downloaded.json');
+    await download.saveAs(file);
+    const downloaded = JSON.parse(fs.readFileSync(file, 'utf8'));
+    const current = await docNow();
+    assert.deepEqual(downloaded.steps, current.steps, 'the downloaded steps');
+    assert.deepEqual(downloaded.coloring, current.coloring, 'the downloaded coloring');
+    assert.equal(typeof downloaded.render.view.azimuth, 'number', 'the downloaded document has no view');
+    const other = { fathom: 1, steps: [{ op: 'median', size: 5 }], coloring: { colormap: 'magma' } };
+    const upload = path.join(tmp, 'upload.json');
+    fs.writeFileSync(upload, JSON.stringify(other));
+    await page.setInputFiles('[data-testid="doc-upload"]', upload);
+    await waitDoc((d) => d.steps.length === 1 && d.steps[0].op === 'median' && d.coloring.colormap === 'magma', 'the uploaded document');
+    await page.waitForSelector('[data-testid="step-0"][data-op="median"]', { timeout: 10000 });
+    frame = await waitFull(page, frame, 'the image of the uploaded document');
+    await page.click('[data-testid="undo"]');
+    await waitDoc((d) => JSON.stringify(d.steps) === JSON.stringify(current.steps), 'the document before the upload');
+    frame = await waitFull(page, frame, 'the image after undoing the upload');
+  });
+
+  await test('saving on the server writes the file and asks before overwriting', async () => {
+    const target = path.join(tmp, 'saved.json');
+    dialogAnswers.push(target);
+    dialogsSeen.length = 0;
+    await page.click('[data-testid="doc-save"]');
+    await page.waitForFunction(() => /^saved /.test(document.querySelector('[data-testid="status"]').textContent), null, { timeout: 10000 });
+    const saved = JSON.parse(fs.readFileSync(target, 'utf8'));
+    assert.deepEqual(saved.steps, (await docNow()).steps, 'the saved steps');
+    fs.writeFileSync(target, '{}');
+    dialogAnswers.push(target, true); // the path, then yes to "overwrite?"
+    await page.evaluate(() => { document.querySelector('[data-testid="status"]').textContent = ''; });
+    await page.click('[data-testid="doc-save"]');
+    await page.waitForFunction(() => /^saved /.test(document.querySelector('[data-testid="status"]').textContent), null, { timeout: 10000 });
+    assert.ok(dialogsSeen.some((d) => /^confirm: .*exists/i.test(d)), `no question before overwriting: ${JSON.stringify(dialogsSeen)}`);
+    assert.ok(Array.isArray(JSON.parse(fs.readFileSync(target, 'utf8')).steps), 'the file was not overwritten');
+    assert.equal(await page.textContent('[data-testid="error"]'), '', 'an error after saving');
+  });
+
   await test('a reload restores the document and the view from the URL', async () => {
     // A distinct view: orthographic, another angle, zoomed (keyboard shortcuts).
     await page.locator('[data-testid="viewport-area"]').focus();
@@ -380,6 +524,17 @@ try {
     const worst = Math.max(...cmp.mad);
     console.log(`  # mean absolute difference per channel: ${cmp.mad.map((x) => x.toFixed(3)).join(', ')} (${w}x${h}, ${(cmp.litFraction * 100).toFixed(0)}% lit)`);
     assert.ok(worst < 3, `the viewport differs from fathom render by ${cmp.mad.map((x) => x.toFixed(2)).join(', ')} levels per channel`);
+  });
+
+  await test('the automatic transfer function is applied as one undoable change', async () => {
+    const before = await docNow();
+    await page.click('[data-testid="autotf"]');
+    const doc = await waitDoc((d) => d.coloring && Array.isArray(d.coloring.layers) && d.coloring.layers.length >= 2 && d.steps.some((st) => st.op === 'intensity_map'), 'the automatic transfer function');
+    frame = await waitFull(page, frame, 'the image of the automatic transfer function');
+    assert.ok(doc.coloring.layers.every((l) => l.surface === true), 'the layers are not surfaces');
+    await page.click('[data-testid="undo"]');
+    await waitDoc((d) => JSON.stringify(d.steps) === JSON.stringify(before.steps) && JSON.stringify(d.coloring) === JSON.stringify(before.coloring), 'the document before autotf');
+    frame = await waitFull(page, frame, 'the image after undoing autotf');
   });
 
   await test('no uncaught errors in the page', async () => {
