@@ -126,7 +126,12 @@ function viewportPixels(page) {
     ctx.drawImage(img, 0, 0);
     const d = ctx.getImageData(0, 0, c.width, c.height).data;
     const lo = [255, 255, 255], hi = [0, 0, 0];
-    for (let i = 0; i < d.length; i += 4) for (let k = 0; k < 3; k++) { lo[k] = Math.min(lo[k], d[i + k]); hi[k] = Math.max(hi[k], d[i + k]); }
+    let cx = 0, cy = 0, lit = 0;
+    for (let i = 0; i < d.length; i += 4) {
+      for (let k = 0; k < 3; k++) { lo[k] = Math.min(lo[k], d[i + k]); hi[k] = Math.max(hi[k], d[i + k]); }
+      if (d[i] + d[i + 1] + d[i + 2] > 60) { const p = i / 4; cx += p % c.width; cy += Math.floor(p / c.width); lit++; }
+    }
+    const centroid = lit ? [cx / lit / c.width, cy / lit / c.height] : null;
     const t = document.createElement('canvas');
     t.width = 48; t.height = 48;
     const tctx = t.getContext('2d');
@@ -134,7 +139,7 @@ function viewportPixels(page) {
     const td = tctx.getImageData(0, 0, 48, 48).data;
     const thumb = [];
     for (let i = 0; i < td.length; i += 4) thumb.push((td[i] + td[i + 1] + td[i + 2]) / 3);
-    return { width: c.width, height: c.height, lo, hi, thumb };
+    return { width: c.width, height: c.height, lo, hi, thumb, centroid };
   });
 }
 
@@ -260,6 +265,36 @@ try {
     const after = await viewportPixels(page);
     const d = thumbDiff(before, after);
     assert.ok(d > 2, `the image hardly changed (mean difference ${d.toFixed(2)} levels)`);
+  });
+
+  await test('shift-drag pans the image with the pointer, the wheel zooms', async () => {
+    const before = await viewportPixels(page);
+    const box = await page.locator('[data-testid="viewport-area"]').boundingBox();
+    const x = box.x + box.width / 2, y = box.y + box.height / 2;
+    await page.keyboard.down('Shift');
+    await page.mouse.move(x, y);
+    await page.mouse.down();
+    for (let i = 1; i <= 6; i++) { await page.mouse.move(x + i * 10, y + i * 5); await page.waitForTimeout(20); }
+    await page.mouse.up();
+    await page.keyboard.up('Shift');
+    frame = await waitFull(page, frame, 'the panned image');
+    const panned = await viewportPixels(page);
+    const dx = (panned.centroid[0] - before.centroid[0]) * box.width, dy = (panned.centroid[1] - before.centroid[1]) * box.height;
+    assert.ok(Math.abs(dx - 60) < 15 && Math.abs(dy - 30) < 15, `the content moved by (${dx.toFixed(1)}, ${dy.toFixed(1)}) px for a drag of (60, 30)`);
+    const zoomBefore = JSON.parse(await page.getAttribute(VIEWPORT, 'data-view')).zoom;
+    await page.mouse.move(x, y);
+    await page.mouse.wheel(0, -240);
+    frame = await waitFull(page, frame, 'the zoomed image');
+    const view = JSON.parse(await page.getAttribute(VIEWPORT, 'data-view'));
+    assert.ok(view.zoom > zoomBefore * 1.2, `the wheel changed the zoom from ${zoomBefore} to ${view.zoom}`);
+    await page.click('[data-testid="view-reset"]');
+    frame = await waitFull(page, frame, 'the image in the reset view');
+    const reset = JSON.parse(await page.getAttribute(VIEWPORT, 'data-view'));
+    assert.deepEqual([reset.azimuth, reset.elevation, reset.zoom, reset.pan], [30, 20, 1, [0, 0]], 'the reset view');
+    await page.click('[data-testid="view-+x"]');
+    frame = await waitFull(page, frame, 'the image along +x');
+    const side = JSON.parse(await page.getAttribute(VIEWPORT, 'data-view'));
+    assert.deepEqual([side.azimuth, side.elevation], [90, 0], 'the +x view');
   });
 
   await test('a render setting generated from the schema (mode) changes the document and the image; Ctrl+Z undoes it', async () => {
