@@ -11,7 +11,7 @@ import { BoundaryPanel } from './boundaries.js';
 import { SlicePanel } from './slices.js';
 import { buildSettingsForm, showFieldError, clearFieldErrors, el, formatNumber } from './settings-form.js';
 import { readUrlState, writeUrlState, flushUrlState } from './url-state.js';
-import { Overlays } from './overlays.js';
+import { Overlays, drawCrosshair3D } from './overlays.js';
 
 const $ = (id) => document.querySelector(`[data-testid="${id}"]`);
 const clone = (v) => JSON.parse(JSON.stringify(v));
@@ -294,6 +294,22 @@ function docWithView(doc) {
   return next;
 }
 
+function resetView() {
+  viewport.view = normalizeView({ ...DEFAULT_VIEW, field_of_view: viewport.view.field_of_view });
+  viewport.setView({});
+}
+
+/** The slices' crosshair drawn over the image, for the view that image shows. */
+function drawCrosshair() {
+  const canvas = $('crosshair-3d');
+  if (!$('crosshair-toggle').checked || !slices) { canvas.hidden = true; return; }
+  canvas.hidden = false;
+  const frame = viewport.lastFrame;
+  const view = { ...(frame ? frame.view : viewport.view), orientation: ((state.doc.render || {}).orientation) };
+  view.field_of_view = view.field_of_view ?? ((state.doc.render || {}).view || {}).field_of_view ?? 30;
+  drawCrosshair3D(canvas, view, state.volume, slices.index);
+}
+
 // ---- actions -----------------------------------------------------------------------------------
 
 function download(blob, name) {
@@ -399,7 +415,7 @@ function installKeys() {
     switch (e.key) {
       case '?': overlays.toggleHelp(); break;
       case 'Escape': overlays.toggleHelp(false); break;
-      case 'r': case 'R': viewport.setView({ ...DEFAULT_VIEW }); break;
+      case 'r': case 'R': resetView(); break;
       case 'p': case 'P': viewport.setView({ perspective: !v.perspective }); break;
       case 'x': viewport.setView(AXIS_VIEWS['+x']); break;
       case 'X': viewport.setView(AXIS_VIEWS['-x']); break;
@@ -515,7 +531,8 @@ async function main() {
   viewport = new Viewport({
     container: $('viewport-area'), image: $('viewport'), client, view,
     getDocument: () => currentDoc(),
-    onFrame: (f) => overlays.frame(f),
+    getFieldOfView: () => ((currentDoc().render || {}).view || {}).field_of_view,
+    onFrame: (f) => { overlays.frame(f); drawCrosshair(); },
     onError: (e) => showError(e, 'render'),
     onViewChange: (v) => { updateViewControls(v); saveUrl(); },
     onBusy: (b) => overlays.setBusy(b),
@@ -552,7 +569,9 @@ async function main() {
   histPanel = new HistogramPanel($('histogram'));
   boundaries = new BoundaryPanel({ root: $('boundaries'), onPeak: addPeakLayer, onAuto: autoTF });
   $('boundary-sigma').addEventListener('change', loadBoundaries);
-  slices = new SlicePanel({ root: $('slices'), onError: (e) => showError(e, 'slice') });
+  slices = new SlicePanel({ root: $('slices'), onError: (e) => showError(e, 'slice'), onIndices: () => drawCrosshair() });
+  $('crosshair-toggle').checked = localStorage.getItem('fathom.crosshair') === '1';
+  $('crosshair-toggle').addEventListener('change', () => { localStorage.setItem('fathom.crosshair', $('crosshair-toggle').checked ? '1' : '0'); drawCrosshair(); });
 
   fillPresets();
   $('preset').addEventListener('change', () => { const v = $('preset').value; $('preset').value = ''; pickPreset(v); });
@@ -578,7 +597,7 @@ async function main() {
   $('doc-save').addEventListener('click', saveOnServer);
   $('help-button').addEventListener('click', () => overlays.toggleHelp());
   $('error-dismiss').addEventListener('click', clearErrors);
-  $('view-reset').addEventListener('click', () => viewport.setView({ ...DEFAULT_VIEW }));
+  $('view-reset').addEventListener('click', resetView);
   for (const [name, v] of Object.entries(AXIS_VIEWS)) $(`view-${name}`).addEventListener('click', () => viewport.setView(v));
   $('projection').addEventListener('click', () => viewport.setView({ perspective: !viewport.view.perspective }));
   window.addEventListener('beforeunload', flushUrlState);

@@ -104,3 +104,66 @@ export class Overlays {
     this.help.hidden = show === undefined ? !this.help.hidden : !show;
   }
 }
+
+/**
+ * Projects voxel index coordinates to CSS pixels of a w x h viewport for `view`, as the renderer
+ * places the volume (src/fathom/render/FrameSetup.cpp: world = direction · ((index - center) ·
+ * spacing), the box centered on the origin) and the camera (Camera.cpp). Null behind the eye.
+ */
+export function projector(view, volume, w, h) {
+  const dims = volume.dims, spacing = volume.spacing || [1, 1, 1];
+  const d = Array.isArray(volume.direction) && volume.direction.length === 9 && view.orientation !== false ? volume.direction : [1, 0, 0, 0, 1, 0, 0, 0, 1];
+  const radius = boundingRadius(volume);
+  const { right, up, forward } = cameraBasis(view);
+  const pan = view.pan || [0, 0];
+  const target = [0, 1, 2].map((k) => right[k] * pan[0] * radius + up[k] * pan[1] * radius);
+  const half = ((view.field_of_view ?? 30) * Math.PI / 180) / 2;
+  const distance = radius / Math.sin(half);
+  const halfShorter = view.perspective === false ? radius / view.zoom : distance * Math.tan(half) / view.zoom;
+  const scale = Math.min(w, h) / 2 / halfShorter;
+  return (index) => {
+    const p = [0, 1, 2].map((a) => (index[a] - 0.5 * (dims[a] - 1)) * spacing[a]);
+    const world = [0, 1, 2].map((r) => d[3 * r] * p[0] + d[3 * r + 1] * p[1] + d[3 * r + 2] * p[2]);
+    const rel = world.map((v, k) => v - target[k]);
+    let sx = dot(rel, right), sy = dot(rel, up);
+    if (view.perspective !== false) {
+      const depth = dot(rel, forward) + distance;
+      if (depth <= 1e-6) return null;
+      sx *= distance / depth; sy *= distance / depth;
+    }
+    return [w / 2 + sx * scale, h / 2 - sy * scale];
+  };
+}
+
+/** Draws the slices' crosshair in 3D: the three lines through `index` along the index axes. */
+export function drawCrosshair3D(canvas, view, volume, index) {
+  const dpr = window.devicePixelRatio || 1;
+  const w = canvas.clientWidth, h = canvas.clientHeight;
+  canvas.width = Math.round(w * dpr); canvas.height = Math.round(h * dpr);
+  const ctx = canvas.getContext('2d');
+  ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
+  ctx.clearRect(0, 0, w, h);
+  if (!volume || !volume.dims || !index) return;
+  const project = projector(view, volume, w, h);
+  const colors = ['#ff5a5a', '#5ad25a', '#5a8cff'];
+  for (let a = 0; a < 3; a++) {
+    const from = index.slice(), to = index.slice();
+    from[a] = -0.5; to[a] = volume.dims[a] - 0.5;
+    const p = project(from), q = project(to);
+    if (!p || !q) continue;
+    ctx.strokeStyle = colors[a];
+    ctx.globalAlpha = 0.75;
+    ctx.lineWidth = 1;
+    ctx.setLineDash([4, 3]);
+    ctx.beginPath(); ctx.moveTo(p[0], p[1]); ctx.lineTo(q[0], q[1]); ctx.stroke();
+  }
+  ctx.setLineDash([]);
+  ctx.globalAlpha = 1;
+  const c = project(index);
+  if (c) {
+    ctx.strokeStyle = '#ffc83c';
+    ctx.lineWidth = 1.5;
+    ctx.beginPath(); ctx.arc(c[0], c[1], 4, 0, 2 * Math.PI); ctx.stroke();
+    canvas.dataset.point = JSON.stringify(c.map((v) => Math.round(v * 10) / 10));
+  }
+}

@@ -9,7 +9,8 @@
 
 import { api } from './api.js';
 
-export const DEFAULT_VIEW = Object.freeze({ azimuth: 30, elevation: 20, zoom: 1, pan: [0, 0], perspective: true, field_of_view: 30 });
+// The page's own view keys; field_of_view is sent only when a loaded document or link set it.
+export const DEFAULT_VIEW = Object.freeze({ azimuth: 30, elevation: 20, zoom: 1, pan: [0, 0], perspective: true });
 
 // Axis views: towards the eye is (sin a cos e, -cos a cos e, sin e) (src/fathom/render/Camera.cpp).
 export const AXIS_VIEWS = {
@@ -191,7 +192,7 @@ export class Viewport {
     const rect = this.container.getBoundingClientRect();
     const shorter = Math.min(rect.width, rect.height);
     let half = 1 / this.view.zoom;
-    if (this.view.perspective) half /= Math.cos((this.view.field_of_view ?? 30) * Math.PI / 360);
+    if (this.view.perspective) half /= Math.cos((this.view.field_of_view ?? (this.getFieldOfView && this.getFieldOfView()) ?? 30) * Math.PI / 360);
     return shorter / 2 / half;
   }
 

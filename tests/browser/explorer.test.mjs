@@ -48,6 +48,8 @@ const tmp = fs.mkdtempSync(path.join(os.tmpdir(), 'fathom-browser-'));
 const started = Date.now();
 let server = null;
 let browser = null;
+let serverStderr = '';
+let serverExit = null; // set when the server ends before the tests do
 
 function stopServer() {
   if (server && server.exitCode === null && !server.killed) server.kill('SIGTERM');
@@ -66,8 +68,12 @@ function startServer() {
       const m = /fathom serve: open (http:\/\/\S+)/.exec(out);
       if (m) { clearTimeout(timer); resolve(m[1]); }
     });
-    server.stderr.on('data', (d) => { err += d; });
-    server.on('exit', (code) => { clearTimeout(timer); reject(new Error(`fathom serve exited (${code}) before printing a link: ${err}`)); });
+    server.stderr.on('data', (d) => { err += d; serverStderr = (serverStderr + d).slice(-4000); });
+    server.on('exit', (code, signal) => {
+      clearTimeout(timer);
+      serverExit = `fathom serve exited (${signal || code}); its stderr ended with: ${serverStderr.slice(-1500) || '(nothing)'}`;
+      reject(new Error(`fathom serve exited (${signal || code}) before printing a link: ${err}`));
+    });
     server.on('error', (e) => { clearTimeout(timer); reject(e); });
   });
 }
@@ -83,11 +89,17 @@ function run(file, args) {
 const results = [];
 async function test(name, fn) {
   const t0 = Date.now();
+  if (serverExit) {
+    results.push({ name, ok: false, error: new Error(serverExit) });
+    console.log(`not ok - ${name} (not run: ${serverExit.split(';')[0]})`);
+    return;
+  }
   try {
     await fn();
     results.push({ name, ok: true });
     console.log(`ok - ${name} (${Date.now() - t0} ms)`);
   } catch (e) {
+    if (serverExit) e = new Error(`${e.message}\n  (${serverExit})`);
     results.push({ name, ok: false, error: e });
     console.log(`not ok - ${name} (${Date.now() - t0} ms)\n  ${String(e && e.stack ? e.stack : e).split('\n').slice(0, 6).join('\n  ')}`);
   }
