@@ -62,25 +62,22 @@ int runRender(const RenderArgs& args) {
   auto volume = std::make_shared<const Volume>(args.input.read());
   double readSeconds = secondsSince(start);
 
-  SessionOptions options;
-  options.mode = evaluationModeFromString(args.evaluation ? *args.evaluation : "integrated");
-  RenderScene scene = makeRenderScene(volume, tf, options);
-  RenderSettings& settings = scene.settings;
-  // The command line overrides the document's render section.
-  args.renderFlags->apply(settings);
-  if (settings.mode == "iso" && settings.isoValues.empty())
-    throw ParameterError("render: --mode iso needs --iso V[,V...] (or iso_values in the document's render section)");
-
   int channels = volume->channelCount();
   if (args.channel && (*args.channel < 0 || *args.channel >= channels))
     throw ParameterError("--channel " + std::to_string(*args.channel) + ": " + args.input.path + " has " +
                          std::to_string(channels) + " channel(s)");
-  std::vector<RenderChannel> renderChannels = args.preview ? scene.previewChannels() : scene.channels;
-  for (int channel = 0; channel < channels; ++channel) {
-    ColoringSettings& coloring = renderChannels[size_t(channel)].coloring;
+  SessionOptions options;
+  options.mode = evaluationModeFromString(args.evaluation ? *args.evaluation : "integrated");
+  // The command line overrides the document's coloring and render sections.
+  RenderScene scene = makeRenderScene(volume, tf, options, [&](int channel, ColoringSettings& coloring) {
     args.coloringFlags->apply(coloring);
     if (args.channel) coloring.visible = *args.channel == channel;
-  }
+  });
+  RenderSettings& settings = scene.settings;
+  args.renderFlags->apply(settings);
+  if (settings.mode == "iso" && settings.isoValues.empty())
+    throw ParameterError("render: --mode iso needs --iso V[,V...] (or iso_values in the document's render section)");
+  std::vector<RenderChannel> renderChannels = args.preview ? scene.previewChannels() : scene.channels;
   std::vector<bool> visible;
   for (const RenderChannel& channel : renderChannels) visible.push_back(channel.coloring.visible);
   auto prepareStart = std::chrono::steady_clock::now();

@@ -43,11 +43,11 @@ int runSlice(const SliceArgs& args) {
   SessionOptions options;
   // A slice needs only its own slab of bricks: integrated evaluation computes just that.
   options.mode = evaluationModeFromString(args.evaluation ? *args.evaluation : "integrated");
-  RenderScene scene = makeRenderScene(volume, tf, options);
+  RenderScene scene = makeRenderScene(volume, tf, options,
+                                      [&](int, ColoringSettings& coloring) { args.coloringFlags->apply(coloring); });
   RenderChannel& channel = scene.channels[size_t(args.channel)];
   ColoringSettings coloring = channel.coloring;
-  args.coloringFlags->apply(coloring);
-  std::array<double, 2> range = coloring.range ? *coloring.range : *channel.fallbackRange;
+  std::array<double, 2> range = *coloring.range;
   Field& field = *channel.field;
   Image image = renderSlice(field, coloring, range, axis, index);
   std::filesystem::path output = args.output;

@@ -1,5 +1,8 @@
 #include "fathom/analysis/VolumeSummary.h"
 
+#include "fathom/analysis/DisplayDefaults.h"
+#include "fathom/volume/DisplayRange.h"
+
 #include <cstdio>
 #include <vector>
 
@@ -45,6 +48,18 @@ nlohmann::json volumeSummary(const Volume& volume, const std::string& file, cons
     for (int channel = 0; channel < volume.channelCount(); ++channel)
       info["channel_stats"].push_back(toJson(computeStatistics(volume.channel(channel))));
   }
+  // How each channel is shown by default (range_rule auto), so a dark or foggy picture can be
+  // explained from `info` alone.
+  info["display"] = nlohmann::json::array();
+  for (int channel = 0; channel < volume.channelCount(); ++channel) {
+    DisplayDefaults display = displayDefaults(volume.channel(channel), volume.dims(), RangeRule::Auto);
+    info["display"].push_back({{"background", display.background.level},
+                               {"noise", display.background.noise},
+                               {"range", display.range},
+                               {"opacity_start", display.opacityStart},
+                               {"rule", display.rule}});
+  }
+  if (auto range = displayRangeOf(volume)) info["file_display_range"] = *range;
   info["memory_bytes"] = volume.memoryBytes();
   info["stored_bytes"] = volume.storedBytes();
   info["metadata"] = volume.metadata;

@@ -55,6 +55,7 @@ Exploration::Exploration(std::shared_ptr<const Volume> volume, std::string file,
   checkDocumentChannels(document, volume_->channelCount());
   session_ = std::make_unique<Session>(volume_, document.chain(), options);
   original_ = std::make_unique<Session>(volume_, Chain{}, SessionOptions{.mode = options.mode, .previewVoxels = 0});
+  displays_ = std::make_shared<ChannelDisplays>(volume_);
   document_ = std::move(document);
   summary_ = volumeSummary(*volume_, file_);
   summary_["preview_factor"] = session_->previewFactor();
@@ -118,7 +119,7 @@ Frame Exploration::render(const FrameRequest& request, const CancelToken& cancel
     viewSettingsTable().readInto(request.view, settings.view, "/view");
     settings.view.width = request.width;
     settings.view.height = request.height;
-    channels = renderChannels(*session_, document_);
+    channels = renderChannels(*session_, document_, *displays_);
     if (request.preview) {
       for (size_t channel = 0; channel < channels.size(); ++channel)
         channels[channel].field = session_->previewField(int(channel));
@@ -203,8 +204,8 @@ Image Exploration::slice(int axis, std::optional<int64_t> index, int channel, bo
     field = processed ? session_->field(channel) : original_->field(channel);
     coloring = document_.coloringFor(channel, volume_->channelCount());
   }
-  SourceInfo source = session_->engine()->sourceInfo(channel);
-  std::array<double, 2> range = coloring.range ? *coloring.range : std::array<double, 2>{source.min, source.max};
+  coloring = displays_->resolve(coloring, channel);
+  std::array<double, 2> range = *coloring.range;
   if (!(range[0] < range[1])) range[1] = range[0] + 1;
   int64_t at = index ? *index : volume_->dims()[axis] / 2;
   return renderSlice(*field, coloring, range, axis, at);

@@ -28,6 +28,7 @@
 #include "fathom/image/Image.h"
 #include "fathom/pipeline/Session.h"
 #include "fathom/render/VolumeRenderer.h"
+#include "fathom/scene/ChannelDisplays.h"
 
 namespace fathom {
 
@@ -97,6 +98,7 @@ class Exploration {
   int version_ = 0;
   std::unique_ptr<Session> session_;
   std::unique_ptr<Session> original_;  // the empty chain: the source channels as fields
+  std::shared_ptr<ChannelDisplays> displays_;
   std::unique_ptr<Level> full_, preview_;
   std::atomic<int64_t> renders_{0};
   nlohmann::json lastTimings_;

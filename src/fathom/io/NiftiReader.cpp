@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "fathom/core/Error.h"
+#include "fathom/volume/DisplayRange.h"
 #include "fathom/core/Memory.h"
 #include "fathom/io/Compression.h"
 #include "fathom/io/Endian.h"
@@ -138,6 +139,8 @@ Volume buildVolume(const NiftiHeader& header, std::span<const uint8_t> payload, 
       volume.metadata["nifti.scl_inter"] = std::to_string(header.sclInter);
     }
   }
+  if (std::isfinite(header.calMin) && std::isfinite(header.calMax) && header.calMin < header.calMax)
+    volume.metadata[kDisplayRangeKey] = formatDisplayRange({header.calMin, header.calMax});
   volume.metadata["format"] = header.version == 1 ? "NIfTI-1" : "NIfTI-2";
   volume.metadata["space"] = "RAS";
   volume.metadata["nifti.qform_code"] = std::to_string(header.qformCode);
@@ -218,6 +221,8 @@ NiftiHeader parseNiftiHeader(std::span<const uint8_t> bytes, const std::string& 
     header.sclSlope = f32(112);
     header.sclInter = f32(116);
     header.xyztUnits = p[123];
+    header.calMax = f32(124);
+    header.calMin = f32(128);
     header.description = fixedString(p + 148, 80);
     header.qformCode = int(i16(252));
     header.sformCode = int(i16(254));
@@ -237,6 +242,8 @@ NiftiHeader parseNiftiHeader(std::span<const uint8_t> bytes, const std::string& 
     header.voxOffset = double(offset);
     header.sclSlope = f64(176);
     header.sclInter = f64(184);
+    header.calMax = f64(192);
+    header.calMin = f64(200);
     header.description = fixedString(p + 240, 80);
     header.qformCode = int(i32(344));
     header.sformCode = int(i32(348));

@@ -22,6 +22,7 @@ struct NiftiHeader {
   std::array<double, 8> pixdim{};
   double voxOffset = 0;
   double sclSlope = 0, sclInter = 0;
+  double calMin = 0, calMax = 0;  // the display range; unused when not calMin < calMax
   int qformCode = 0, sformCode = 0;
   std::array<double, 3> quaternion{};  // b, c, d
   std::array<double, 3> qoffset{};

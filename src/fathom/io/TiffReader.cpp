@@ -3,11 +3,13 @@
 #include <nlohmann/json.hpp>
 #include <pugixml.hpp>
 
+#include <charconv>
 #include <cmath>
 #include <memory>
 #include <optional>
 
 #include "fathom/core/Error.h"
+#include "fathom/volume/DisplayRange.h"
 #include "fathom/core/Memory.h"
 #include "fathom/io/HeaderText.h"
 #include "fathom/io/TiffHandle.h"
@@ -294,6 +296,7 @@ Volume decodeOpenTiff(TiffHandle& handle) {
   volume.metadata["format"] = "TIFF";
   volume.metadata["tiff.pages"] = std::to_string(pages.size());
   if (!layout.source.empty()) volume.metadata["tiff.layout"] = layout.source;
+  if (layout.displayRange) volume.metadata[kDisplayRangeKey] = formatDisplayRange(*layout.displayRange);
   if (!layoutNote.empty()) volume.metadata["tiff.note"] = layoutNote;
   if (layout.frames > 1)
     volume.metadata["frames"] = std::to_string(layout.frames) + " time frames; only the first is loaded";
@@ -356,6 +359,7 @@ TiffStackLayout parseImageJDescription(std::string_view description) {
   TiffStackLayout layout;
   if (description.substr(0, 7) != "ImageJ=") return layout;
   int64_t images = 1, channels = 1, slices = 1, frames = 1;
+  std::optional<double> displayLow, displayHigh;
   size_t position = 0;
   std::string_view line;
   while (nextLine(description, position, line)) {
@@ -369,7 +373,14 @@ TiffStackLayout parseImageJDescription(std::string_view description) {
     else if (key == "frames") frames = positiveField(value, 1);
     else if (key == "spacing") layout.spacingZ = positiveNumber(value);
     else if (key == "unit") layout.unit = normalizeUnit(value);
+    else if (key == "min" || key == "max") {
+      double number = 0;
+      auto [end, error] = std::from_chars(value.data(), value.data() + value.size(), number);
+      if (error == std::errc() && end == value.data() + value.size() && std::isfinite(number))
+        (key == "min" ? displayLow : displayHigh) = number;
+    }
   }
+  if (displayLow && displayHigh && *displayLow < *displayHigh) layout.displayRange = std::array{*displayLow, *displayHigh};
   if (channels > (1 << 20) || slices > (1 << 30) || frames > (1 << 20)) channels = slices = frames = 1;
   if (channels * slices * frames != images) {
     // Inconsistent or missing hyperstack fields: take every image as a slice.

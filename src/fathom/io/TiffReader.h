@@ -7,6 +7,8 @@
 #include <cstdint>
 #include <filesystem>
 #include <span>
+#include <array>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -23,6 +25,9 @@ struct TiffStackLayout {
   int64_t sliceStride = 1, channelStride = 0, frameStride = 0;
   double spacingX = 0, spacingY = 0, spacingZ = 0;  // 0 = not given
   std::string unit;
+  // ImageJ's min= and max=: the display range the file was saved with (not always a chosen one:
+  // often the whole type range or whatever was on screen).
+  std::optional<std::array<double, 2>> displayRange;
 };
 
 // ImageJ's "ImageJ=1.x\nimages=..\nchannels=.." description; `source` empty when it is not one.

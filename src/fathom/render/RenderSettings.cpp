@@ -86,16 +86,22 @@ const SettingTable<ColoringSettings>& coloringSettingsTable() {
       setting(&C::colormap, withFlag(choice("colormap", colormapNames(), "colors from low to high intensity"), "colormap")),
       setting(&C::range,
               withRule(withFlag(ofType(number("range", -kInfinity, kInfinity, "intensity",
-                                              "intensities at the colormap's ends; default: the source channel's range"),
+                                              "intensities at the colormap's ends; default: by range_rule"),
                                        SettingType::Numbers, 2),
                                 "range"),
                        "low < high"),
               [](const std::optional<std::array<double, 2>>& range, const std::string& path) {
                 if (range) increasingPairs(*range, path, "low < high");
               }),
+      setting(&C::rangeRule,
+              withFlag(choice("range_rule", {"auto", "file", "minmax"},
+                              "the colormap's ends when `range` is not given: auto = the background level .. the 99.9th "
+                              "percentile (opacity from the background plus 3 noise deviations), file = the file's display "
+                              "range (else auto), minmax = the source channel's minimum .. maximum"),
+                       "range-rule")),
       setting(&C::opacityPoints,
               withRule(withFlag(ofType(number("opacity_points", -kInfinity, kInfinity, "",
-                                              "[intensity, opacity] points of the opacity table; default: a ramp over the range"),
+                                              "[intensity, opacity] points of the opacity table; default: a ramp to the range's top (see range_rule)"),
                                        SettingType::NumberLists, 2),
                                 "opacity-points"),
                        "opacities in [0, 1], intensities not decreasing"),

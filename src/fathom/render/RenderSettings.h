@@ -28,7 +28,8 @@ struct ColorLayer {
 
 struct ColoringSettings {
   std::string colormap = "grey";              // a name of colormapNames()
-  std::optional<std::array<double, 2>> range;  // intensities mapped to the colormap's ends; default: the field's range
+  std::optional<std::array<double, 2>> range;  // intensities mapped to the colormap's ends; default: by rangeRule
+  std::string rangeRule = "auto";              // auto, file, minmax (analysis/DisplayDefaults.h)
   std::vector<std::array<double, 2>> opacityPoints;  // [intensity, opacity]; empty: linear ramp over `range`
   double opacityScale = 1;                     // multiplies the opacity table
   std::vector<ColorLayer> layers;              // when non-empty, replaces colormap + ramp

@@ -12,12 +12,15 @@ void checkDocumentChannels(const TransferFunction& transferFunction, int channel
                                    std::to_string(channelCount) + ")");
 }
 
-std::vector<RenderChannel> renderChannels(Session& session, const TransferFunction& transferFunction) {
+std::vector<RenderChannel> renderChannels(Session& session, const TransferFunction& transferFunction,
+                                          ChannelDisplays& displays, const ColoringOverride& override) {
   const int channelCount = session.volume().channelCount();
   std::vector<RenderChannel> channels;
   for (int channel = 0; channel < channelCount; ++channel) {
     RenderChannel renderChannel;
-    renderChannel.coloring = transferFunction.coloringFor(channel, channelCount);
+    ColoringSettings coloring = transferFunction.coloringFor(channel, channelCount);
+    if (override) override(channel, coloring);
+    renderChannel.coloring = displays.resolve(std::move(coloring), channel);
     SourceInfo source = session.engine()->sourceInfo(channel);
     renderChannel.fallbackRange = std::array<double, 2>{source.min, source.max};
     renderChannel.field = session.field(channel);
@@ -27,12 +30,13 @@ std::vector<RenderChannel> renderChannels(Session& session, const TransferFuncti
 }
 
 RenderScene makeRenderScene(std::shared_ptr<const Volume> volume, const TransferFunction& transferFunction,
-                            const SessionOptions& options) {
+                            const SessionOptions& options, const ColoringOverride& override) {
   checkDocumentChannels(transferFunction, volume->channelCount());
   RenderScene scene;
   scene.session = std::make_unique<Session>(volume, transferFunction.chain(), options);
   scene.settings = transferFunction.renderSettings();
-  scene.channels = renderChannels(*scene.session, transferFunction);
+  scene.displays = std::make_shared<ChannelDisplays>(volume);
+  scene.channels = renderChannels(*scene.session, transferFunction, *scene.displays, override);
   return scene;
 }
 

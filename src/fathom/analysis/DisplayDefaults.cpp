@@ -1,0 +1,98 @@
+#include "fathom/analysis/DisplayDefaults.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "fathom/analysis/GradientThreshold.h"
+#include "fathom/analysis/Histogram.h"
+#include "fathom/analysis/Smoothing.h"
+#include "fathom/core/Error.h"
+#include "fathom/volume/Statistics.h"
+
+namespace fathom {
+namespace {
+
+std::string describe(const char* format, double a, double b, double c = 0) {
+  char text[160];
+  std::snprintf(text, sizeof text, format, a, b, c);
+  return text;
+}
+
+}  // namespace
+
+RangeRule rangeRuleFromName(const std::string& name) {
+  if (name == "auto") return RangeRule::Auto;
+  if (name == "file") return RangeRule::File;
+  if (name == "minmax") return RangeRule::MinMax;
+  throw ParameterError("range rule '" + name + "' is not one of auto, file, minmax");
+}
+
+BackgroundEstimate estimateBackground(std::span<const float> values, Index3 dims) {
+  Statistics stats = computeStatistics(values, {0.001, 0.5});
+  BackgroundEstimate estimate;
+  if (stats.count == 0) return estimate;
+  double low = stats.quantiles[0], median = stats.quantiles[1];
+  if (!(median > low)) {
+    // More than half the voxels share one value (a clipped or padded background): that is it.
+    estimate.level = median;
+  } else {
+    // The mode of the darker half: the background of a sparse sample, and of a dense one the
+    // darkest tissue rather than the objects. Whole-number data gets whole-number bins, so no
+    // comb of empty bins makes a false mode.
+    HistogramOptions options{.bins = 512, .low = low, .high = median};
+    if (holdsWholeNumbers(values)) {
+      options.low = std::floor(low) - 0.5;
+      options.high = std::ceil(median) + 0.5;
+      options.bins = int(std::clamp(options.high.value() - options.low.value(), 1.0, 512.0));
+    }
+    Histogram histogram = computeHistogram(values, options);
+    std::vector<double> counts = smoothGaussian(histogram.counts, 1.5);
+    int mode = int(std::max_element(counts.begin(), counts.end()) - counts.begin());
+    estimate.level = histogram.binCenter(mode);
+  }
+  estimate.noise = estimateNoise(values, dims);
+  return estimate;
+}
+
+DisplayDefaults displayDefaults(std::span<const float> values, Index3 dims, RangeRule rule,
+                                std::optional<std::array<double, 2>> fileRange) {
+  DisplayDefaults defaults;
+  Statistics stats = computeStatistics(values, {0.999});
+  double minimum = stats.count ? stats.min : 0, maximum = stats.count ? stats.max : 1;
+  if (!(maximum > minimum)) maximum = minimum + 1;
+  defaults.background = estimateBackground(values, dims);
+  const BackgroundEstimate& background = defaults.background;
+  // Above the background by three noise deviations, a voxel is an object's with 99.9% confidence.
+  double threshold = std::clamp(background.level + 3 * background.noise, minimum, maximum);
+
+  if (rule == RangeRule::MinMax) {
+    defaults.range = {minimum, maximum};
+    defaults.opacityStart = minimum;
+    defaults.rule = describe("minimum %g .. maximum %g", minimum, maximum);
+    return defaults;
+  }
+  if (rule == RangeRule::File && fileRange) {
+    defaults.range = *fileRange;
+    defaults.opacityStart = std::clamp(threshold, (*fileRange)[0], (*fileRange)[1]);
+    defaults.rule = describe("the file's display range %g .. %g", (*fileRange)[0], (*fileRange)[1]);
+    return defaults;
+  }
+  double high = stats.count ? stats.quantiles[0] : maximum;
+  // Objects rarer than one voxel in a thousand put the 99.9th percentile in the noise: the top
+  // then goes at least well above it.
+  high = std::min(maximum, std::max(high, background.level + 8 * background.noise));
+  double low = std::clamp(background.level, minimum, maximum);
+  if (!(high > low)) {
+    defaults.range = {minimum, maximum};
+    defaults.opacityStart = minimum;
+    defaults.rule = describe("minimum %g .. maximum %g (no background found)", minimum, maximum);
+    return defaults;
+  }
+  defaults.range = {low, high};
+  defaults.opacityStart = std::min(threshold, low + 0.5 * (high - low));
+  defaults.rule = describe("background %g .. 99.9th percentile %g, opaque from %g", low, high, defaults.opacityStart);
+  return defaults;
+}
+
+}  // namespace fathom

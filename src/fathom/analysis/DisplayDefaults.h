@@ -1,0 +1,44 @@
+#pragma once
+// What a channel looks like before anyone tunes it: where the colormap's ends go and where the
+// default opacity starts to rise. Fluorescence stacks are mostly a dark, noisy background with
+// sparse bright objects; spanning the colormap over min..max makes them black (95% of a confocal
+// stack sits in the bottom 2% of its range), and a ramp from the minimum makes the background
+// fog. So by default the range runs from the background level to a high quantile, and the
+// opacity stays zero up to the background plus three times its noise (docs/rendering.md,
+// "Defaults").
+#include <array>
+#include <optional>
+#include <span>
+#include <string>
+
+#include "fathom/volume/Box.h"
+
+namespace fathom {
+
+struct BackgroundEstimate {
+  double level = 0;  // the most frequent intensity among the darker half of the voxels
+  double noise = 0;  // the noise's standard deviation (estimateNoise: neighbour differences)
+};
+
+// Of a whole channel (`dims` its grid). Non-finite values are ignored.
+BackgroundEstimate estimateBackground(std::span<const float> values, Index3 dims);
+
+enum class RangeRule {
+  Auto,    // background level .. 99.9th percentile
+  File,    // the file's display range where it has one, else Auto
+  MinMax,  // the channel's minimum .. maximum
+};
+RangeRule rangeRuleFromName(const std::string& name);  // ParameterError for others
+
+struct DisplayDefaults {
+  std::array<double, 2> range{0, 1};  // intensities at the colormap's ends
+  double opacityStart = 0;            // the default ramp is 0 up to here, 1 at range[1]
+  BackgroundEstimate background;
+  std::string rule;                   // how the range was chosen, for messages and the explorer
+};
+
+// `fileRange`: the display range the file was saved with (displayRangeOf), if any.
+DisplayDefaults displayDefaults(std::span<const float> values, Index3 dims, RangeRule rule,
+                                std::optional<std::array<double, 2>> fileRange = std::nullopt);
+
+}  // namespace fathom

@@ -1,0 +1,33 @@
+#pragma once
+// The default look of each channel of a volume (analysis/DisplayDefaults.h), computed once per
+// channel and range rule, and the coloring a document leaves to it made concrete: the range from
+// the rule, and, where the coloring has neither opacity points nor layers, the opacity ramp that
+// keeps the background transparent. Every front end resolves colorings here, so a command, the
+// explorer and a slice show the same default picture.
+#include <map>
+#include <memory>
+#include <mutex>
+#include <utility>
+
+#include "fathom/analysis/DisplayDefaults.h"
+#include "fathom/render/RenderSettings.h"
+#include "fathom/volume/Volume.h"
+
+namespace fathom {
+
+class ChannelDisplays {
+ public:
+  explicit ChannelDisplays(std::shared_ptr<const Volume> volume) : volume_(std::move(volume)) {}
+
+  // Thread-safe; computed on first use (a few passes over the channel).
+  DisplayDefaults get(int channel, RangeRule rule);
+  // `coloring` of `channel` with what it leaves open filled in.
+  ColoringSettings resolve(ColoringSettings coloring, int channel);
+
+ private:
+  std::shared_ptr<const Volume> volume_;
+  std::mutex mutex_;
+  std::map<std::pair<int, RangeRule>, DisplayDefaults> defaults_;
+};
+
+}  // namespace fathom
