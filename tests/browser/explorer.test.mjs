@@ -431,6 +431,36 @@ try {
     frame = await waitFull(page, frame, 'the image without the median');
   });
 
+  await test('steps reorder (up) and switch off (checkbox), each an undo step', async () => {
+    const start = await docNow();
+    await page.selectOption('[data-testid="add-step"]', 'mean');
+    await page.waitForSelector('[data-testid="step-1"][data-op="mean"]', { timeout: 10000 });
+    await page.click('[data-testid="step-1-up"]');
+    await page.waitForSelector('[data-testid="step-0"][data-op="mean"]', { timeout: 10000 });
+    await waitDoc((d) => d.steps.map((x) => x.op).join() === 'mean,gaussian', 'the steps mean, gaussian');
+    await page.uncheck('[data-testid="step-0-enabled"]');
+    await waitDoc((d) => d.steps[0].enabled === false, 'the first step disabled');
+    assert.ok(await page.locator('[data-testid="step-0"]').evaluate((e) => e.classList.contains('disabled')), 'the disabled step is not shown as such');
+    frame = await waitFull(page, frame, 'the image with the disabled step');
+    for (let i = 0; i < 3; i++) await page.click('[data-testid="undo"]');
+    await waitDoc((d) => JSON.stringify(d.steps) === JSON.stringify(start.steps), 'the steps before the mean');
+    frame = await waitFull(page, frame, 'the image after three undos');
+  });
+
+  await test('presets: a built-in one sets the coloring and mode, an own one is kept in localStorage', async () => {
+    await page.selectOption('[data-testid="preset"]', 'b:MIP');
+    await waitDoc((d) => d.render && d.render.mode === 'mip' && !(d.coloring && d.coloring.layers), 'the MIP preset');
+    frame = await waitFull(page, frame, 'the MIP preset image');
+    dialogAnswers.push('my preset');
+    await page.click('[data-testid="preset-save"]');
+    const stored = await page.evaluate(() => JSON.parse(localStorage.getItem('fathom.presets') || '{}'));
+    assert.equal(stored['my preset'] && stored['my preset'].mode, 'mip', `localStorage: ${JSON.stringify(stored)}`);
+    assert.ok(await page.locator('[data-testid="preset"] option[value="u:my preset"]').count() === 1, 'the own preset is not listed');
+    await page.click('[data-testid="undo"]');
+    await waitDoc((d) => !d.render || d.render.mode !== 'mip', 'the preset undone');
+    frame = await waitFull(page, frame, 'the image after undoing the preset');
+  });
+
   await test('clicking a boundary peak adds a surface layer', async () => {
     const peak = page.locator('[data-testid="boundary-peak-0"]');
     await peak.waitFor({ timeout: 15000 });
