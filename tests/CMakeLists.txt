@@ -9,6 +9,7 @@ foreach(area core io ops pipeline render analysis document server cli)
   file(GLOB_RECURSE area_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/*.cpp)
   if(area_sources)
     add_executable(fathom_tests_${area} ${area_sources} ${CMAKE_CURRENT_SOURCE_DIR}/support/TestData.cpp
+      ${CMAKE_CURRENT_SOURCE_DIR}/support/SyntheticMicroscopy.cpp
       ${CMAKE_CURRENT_SOURCE_DIR}/support/ImageCompare.cpp)
     target_include_directories(fathom_tests_${area} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
     target_link_libraries(fathom_tests_${area} PRIVATE fathom GTest::gtest_main nlohmann_json::nlohmann_json

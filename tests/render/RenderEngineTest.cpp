@@ -87,8 +87,9 @@ TEST(RenderEngine, EmptySpaceIsProvenEmptyWithoutComputingIt) {
     SessionOptions options;
     options.mode = mode;
     options.brickSize = 16;
-    RenderScene scene = makeRenderScene(volume, chain(), options);
-    scene.channels[0].coloring.opacityPoints = {{0, 0}, {100, 0}, {1000, 0.5}};
+    TransferFunction document = chain();
+    document.coloring = {{"opacity_points", {{0, 0}, {100, 0}, {1000, 0.5}}}};
+    RenderScene scene = makeRenderScene(volume, document, options);
     scene.settings.view.width = scene.settings.view.height = 64;
     VolumeRenderer renderer(scene.channels);
     Image image = renderer.render(scene.settings);

@@ -68,13 +68,16 @@ int runRender(const RenderArgs& args) {
                          std::to_string(channels) + " channel(s)");
   SessionOptions options;
   options.mode = evaluationModeFromString(args.evaluation ? *args.evaluation : "integrated");
-  // The command line overrides the document's coloring and render sections.
+  // The command line overrides the document's coloring and render sections (before the scene is
+  // made: the default coloring depends on the mode).
+  RenderSettings flagged = tf.renderSettings();
+  args.renderFlags->apply(flagged);
+  tf.render = renderSettingsTable().write(flagged);
   RenderScene scene = makeRenderScene(volume, tf, options, [&](int channel, ColoringSettings& coloring) {
     args.coloringFlags->apply(coloring);
     if (args.channel) coloring.visible = *args.channel == channel;
   });
   RenderSettings& settings = scene.settings;
-  args.renderFlags->apply(settings);
   if (settings.mode == "iso" && settings.isoValues.empty())
     throw ParameterError("render: --mode iso needs --iso V[,V...] (or iso_values in the document's render section)");
   std::vector<RenderChannel> renderChannels = args.preview ? scene.previewChannels() : scene.channels;

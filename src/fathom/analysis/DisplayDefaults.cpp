@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <vector>
 
-#include "fathom/analysis/GradientThreshold.h"
 #include "fathom/analysis/Histogram.h"
 #include "fathom/analysis/Smoothing.h"
 #include "fathom/core/Error.h"
@@ -28,7 +28,7 @@ RangeRule rangeRuleFromName(const std::string& name) {
   throw ParameterError("range rule '" + name + "' is not one of auto, file, minmax");
 }
 
-BackgroundEstimate estimateBackground(std::span<const float> values, Index3 dims) {
+BackgroundEstimate estimateBackground(std::span<const float> values) {
   Statistics stats = computeStatistics(values, {0.001, 0.5});
   BackgroundEstimate estimate;
   if (stats.count == 0) return estimate;
@@ -51,17 +51,29 @@ BackgroundEstimate estimateBackground(std::span<const float> values, Index3 dims
     int mode = int(std::max_element(counts.begin(), counts.end()) - counts.begin());
     estimate.level = histogram.binCenter(mode);
   }
-  estimate.noise = estimateNoise(values, dims);
+  // The background's spread: the deviations of the darker half from the level (1.4826 times their
+  // median is the standard deviation of a normal). Not the neighbour differences of
+  // estimateNoise: a flat (clipped, windowed) background has none, and those of the objects'
+  // edges would be taken for its noise.
+  std::vector<float> deviations;
+  deviations.reserve(values.size() / 2 + 1);
+  for (float value : values)
+    if (std::isfinite(value) && value <= median) deviations.push_back(float(std::fabs(value - estimate.level)));
+  if (!deviations.empty()) {
+    auto middle = deviations.begin() + long(deviations.size() / 2);
+    std::nth_element(deviations.begin(), middle, deviations.end());
+    estimate.noise = 1.4826 * double(*middle);
+  }
   return estimate;
 }
 
-DisplayDefaults displayDefaults(std::span<const float> values, Index3 dims, RangeRule rule,
+DisplayDefaults displayDefaults(std::span<const float> values, RangeRule rule,
                                 std::optional<std::array<double, 2>> fileRange) {
   DisplayDefaults defaults;
   Statistics stats = computeStatistics(values, {0.999});
   double minimum = stats.count ? stats.min : 0, maximum = stats.count ? stats.max : 1;
   if (!(maximum > minimum)) maximum = minimum + 1;
-  defaults.background = estimateBackground(values, dims);
+  defaults.background = estimateBackground(values);
   const BackgroundEstimate& background = defaults.background;
   // Above the background by three noise deviations, a voxel is an object's with 99.9% confidence.
   double threshold = std::clamp(background.level + 3 * background.noise, minimum, maximum);
@@ -89,9 +101,11 @@ DisplayDefaults displayDefaults(std::span<const float> values, Index3 dims, Rang
     defaults.rule = describe("minimum %g .. maximum %g (no background found)", minimum, maximum);
     return defaults;
   }
-  defaults.range = {low, high};
+  // The colormap starts where the opacity does: what is drawn at all is drawn visibly, not in the
+  // near-black of the background's own level.
   defaults.opacityStart = std::min(threshold, low + 0.5 * (high - low));
-  defaults.rule = describe("background %g .. 99.9th percentile %g, opaque from %g", low, high, defaults.opacityStart);
+  defaults.range = {defaults.opacityStart, high};
+  defaults.rule = describe("background %g + 3 noise = %g .. 99.9th percentile %g", low, defaults.opacityStart, high);
   return defaults;
 }
 

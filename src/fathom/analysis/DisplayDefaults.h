@@ -11,17 +11,16 @@
 #include <span>
 #include <string>
 
-#include "fathom/volume/Box.h"
 
 namespace fathom {
 
 struct BackgroundEstimate {
   double level = 0;  // the most frequent intensity among the darker half of the voxels
-  double noise = 0;  // the noise's standard deviation (estimateNoise: neighbour differences)
+  double noise = 0;  // the background's standard deviation (robust: from the darker half's deviations)
 };
 
-// Of a whole channel (`dims` its grid). Non-finite values are ignored.
-BackgroundEstimate estimateBackground(std::span<const float> values, Index3 dims);
+// Of a whole channel. Non-finite values are ignored.
+BackgroundEstimate estimateBackground(std::span<const float> values);
 
 enum class RangeRule {
   Auto,    // background level .. 99.9th percentile
@@ -38,7 +37,7 @@ struct DisplayDefaults {
 };
 
 // `fileRange`: the display range the file was saved with (displayRangeOf), if any.
-DisplayDefaults displayDefaults(std::span<const float> values, Index3 dims, RangeRule rule,
+DisplayDefaults displayDefaults(std::span<const float> values, RangeRule rule,
                                 std::optional<std::array<double, 2>> fileRange = std::nullopt);
 
 }  // namespace fathom

@@ -52,7 +52,7 @@ nlohmann::json volumeSummary(const Volume& volume, const std::string& file, cons
   // explained from `info` alone.
   info["display"] = nlohmann::json::array();
   for (int channel = 0; channel < volume.channelCount(); ++channel) {
-    DisplayDefaults display = displayDefaults(volume.channel(channel), volume.dims(), RangeRule::Auto);
+    DisplayDefaults display = displayDefaults(volume.channel(channel), RangeRule::Auto);
     info["display"].push_back({{"background", display.background.level},
                                {"noise", display.background.noise},
                                {"range", display.range},

@@ -8,20 +8,32 @@ DisplayDefaults ChannelDisplays::get(int channel, RangeRule rule) {
   std::lock_guard lock(mutex_);
   auto key = std::pair{channel, rule};
   if (auto found = defaults_.find(key); found != defaults_.end()) return found->second;
-  DisplayDefaults defaults = displayDefaults(volume_->channel(channel), volume_->dims(), rule, displayRangeOf(*volume_));
+  DisplayDefaults defaults = displayDefaults(volume_->channel(channel), rule, displayRangeOf(*volume_));
   defaults_.emplace(key, defaults);
   return defaults;
 }
 
-ColoringSettings ChannelDisplays::resolve(ColoringSettings coloring, int channel) {
-  if (coloring.range && (!coloring.opacityPoints.empty() || !coloring.layers.empty())) return coloring;
-  DisplayDefaults defaults = get(channel, rangeRuleFromName(coloring.rangeRule));
+ColoringSettings ChannelDisplays::resolve(ColoringSettings coloring, int channel, const std::string& mode) {
+  const bool defaultRamp = coloring.opacityPoints.empty() && coloring.layers.empty();
+  if (coloring.range && !defaultRamp) return coloring;
+  RangeRule rule = rangeRuleFromName(coloring.rangeRule);
+  // Opacity points and layers of one's own are in intensities anywhere in the channel, and the
+  // color table holds opacities only over the colormap's range (outside, the ends repeat): their
+  // automatic range is the whole channel, so no value below the range takes the opacity of its
+  // bottom.
+  if (!defaultRamp && rule == RangeRule::Auto) rule = RangeRule::MinMax;
+  DisplayDefaults defaults = get(channel, rule);
   bool ownRange = coloring.range.has_value();
-  if (!ownRange) coloring.range = defaults.range;
+  // Opaque halfway up: an object is drawn as a body, not as a haze of its brightest voxels.
+  const double opaque = 0.5 * (defaults.opacityStart + defaults.range[1]);
+  const bool composites = mode == "dvr" || mode == "iso" || mode == "boundary";
+  if (!ownRange) {
+    coloring.range = defaults.range;
+    if (composites && defaultRamp && opaque > defaults.range[0]) (*coloring.range)[1] = opaque;
+  }
   // A range of one's own keeps the documented ramp over it; the default range brings the ramp
   // that leaves the background out.
-  if (!ownRange && coloring.opacityPoints.empty() && coloring.layers.empty() && defaults.opacityStart > defaults.range[0])
-    coloring.opacityPoints = {{defaults.opacityStart, 0.0}, {defaults.range[1], 1.0}};
+  if (!ownRange && defaultRamp) coloring.opacityPoints = {{defaults.opacityStart, 0.0}, {opaque, 1.0}};
   return coloring;
 }
 

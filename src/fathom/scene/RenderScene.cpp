@@ -15,12 +15,13 @@ void checkDocumentChannels(const TransferFunction& transferFunction, int channel
 std::vector<RenderChannel> renderChannels(Session& session, const TransferFunction& transferFunction,
                                           ChannelDisplays& displays, const ColoringOverride& override) {
   const int channelCount = session.volume().channelCount();
+  const std::string mode = transferFunction.renderSettings().mode;
   std::vector<RenderChannel> channels;
   for (int channel = 0; channel < channelCount; ++channel) {
     RenderChannel renderChannel;
     ColoringSettings coloring = transferFunction.coloringFor(channel, channelCount);
     if (override) override(channel, coloring);
-    renderChannel.coloring = displays.resolve(std::move(coloring), channel);
+    renderChannel.coloring = displays.resolve(std::move(coloring), channel, mode);
     SourceInfo source = session.engine()->sourceInfo(channel);
     renderChannel.fallbackRange = std::array<double, 2>{source.min, source.max};
     renderChannel.field = session.field(channel);
