@@ -5,7 +5,7 @@ import { api, withToken } from './api.js';
 import { DocumentHistory } from './history.js';
 import { Viewport, AXIS_VIEWS, DEFAULT_VIEW, normalizeView } from './viewport.js';
 import { ChainEditor } from './chain.js';
-import { ColormapPicker, OpacityEditor, LayerList, BUILTIN_PRESETS, userPresets, saveUserPreset, deleteUserPreset, applyPreset } from './coloring.js';
+import { ColormapPicker, OpacityEditor, LayerList, BUILTIN_PRESETS, userPresets, saveUserPreset, deleteUserPreset, applyPreset, setColormapStops } from './coloring.js';
 import { HistogramPanel } from './histogram.js';
 import { BoundaryPanel } from './boundaries.js';
 import { SlicePanel } from './slices.js';
@@ -140,6 +140,17 @@ function changed(before, after, source) {
   const coloringChanged = !before || !same(before.coloring, after.coloring);
   if (stepsChanged) scheduleData();
   else if (coloringChanged) slices.refresh();
+  if (stepsChanged || coloringChanged || !same(before && before.render, after.render)) loadResolvedColoring();
+}
+
+// The ramp the server draws where the document has no opacity points: the defaults it resolves
+// from the data (the background level and its noise), shown dashed in the opacity editor.
+async function loadResolvedColoring() {
+  try {
+    const answer = await api.get('/api/coloring', { channel: 0 });
+    state.resolved = answer;
+    opacity.set({ resolved: answer.coloring.opacity_points || null });
+  } catch (e) { showError(e, 'the default coloring'); }
 }
 
 let dataTimer = null;
@@ -504,7 +515,9 @@ function showVolume() {
 
 async function main() {
   installKeys();
-  const [schema, volume, serverDoc] = await Promise.all([api.get('/api/schema'), api.get('/api/volume'), api.get('/api/document')]);
+  const [schema, volume, serverDoc, colormaps] = await Promise.all([api.get('/api/schema'), api.get('/api/volume'),
+    api.get('/api/document'), api.get('/api/colormaps')]);
+  setColormapStops(colormaps);
   state.schema = schema;
   state.volume = volume;
   showVolume();

@@ -2,19 +2,19 @@
 // log histogram), the layer list (coloring.layers, fields generated from the schema) and presets
 // (built in, and the user's own in localStorage with the render mode).
 //
-// Swatches are drawn from colormap-stops.js, a table of 17 stops per colormap sampled from the
-// C++ tables (see ui/README.md); the colormap names come from the schema.
+// Swatches are drawn from the server's own tables (GET /api/colormaps, 32 stops each, set once
+// at start with setColormapStops); the colormap names come from the schema.
 
 import { el, makeField, formatNumber, colorToArray, arrayToHex } from './settings-form.js';
-import { COLORMAP_STOPS, SOLID_COLORS } from './colormap-stops.js';
 import { fitCanvas, drawHistogram } from './histogram.js';
 
 const clone = (v) => JSON.parse(JSON.stringify(v));
 
+let colormapTable = {};
+export function setColormapStops(maps) { colormapTable = maps || {}; }
+
 export function colormapStops(name) {
-  if (COLORMAP_STOPS[name]) return COLORMAP_STOPS[name];
-  const c = SOLID_COLORS[name] || [255, 255, 255];
-  return [[0, 0, 0], c];
+  return colormapTable[name] || [[0, 0, 0], [255, 255, 255]];
 }
 
 export function gradientCss(name) {
@@ -63,6 +63,7 @@ export class OpacityEditor {
     this.onInput = onInput;
     this.onCommit = onCommit;
     this.points = null;   // the document's opacity_points, or null (the default ramp)
+    this.resolved = null; // the ramp the server draws when the document has none (GET /api/coloring)
     this.domain = [0, 1];
     this.histogram = null;
     this.colormap = 'grey';
@@ -74,8 +75,9 @@ export class OpacityEditor {
     new ResizeObserver(() => this.draw()).observe(canvas);
   }
 
-  set({ points, domain, histogram, colormap, layers }) {
+  set({ points, domain, histogram, colormap, layers, resolved }) {
     if (points !== undefined) this.points = points ? clone(points) : null;
+    if (resolved !== undefined) this.resolved = resolved && resolved.length ? clone(resolved) : null;
     if (domain) this.domain = domain;
     if (histogram !== undefined) this.histogram = histogram;
     if (colormap) this.colormap = colormap;
@@ -86,7 +88,8 @@ export class OpacityEditor {
   setAxis(axis) { this.axis = axis; this.draw(); }
 
   effectivePoints() {
-    return this.points && this.points.length ? this.points : [[this.domain[0], 0], [this.domain[1], 1]];
+    if (this.points && this.points.length) return this.points;
+    return this.resolved || [[this.domain[0], 0], [this.domain[1], 1]];
   }
 
   rect() {

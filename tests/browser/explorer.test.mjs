@@ -343,7 +343,9 @@ try {
   await test('the opacity editor adds a point (click), moves it (drag) and deletes it (double-click)', async () => {
     const canvas = page.locator('[data-testid="opacity-editor"]');
     const box = await canvas.boundingBox();
-    const x = box.x + box.width * 0.5, y = box.y + box.height * 0.3;
+    // Left of the default ramp's top (the server's, from the data: opaque near the middle of the
+    // CT's range), so the new point is the middle one of three.
+    const x = box.x + box.width * 0.3, y = box.y + box.height * 0.3;
     await page.mouse.click(x, y);
     let doc = await waitDoc((d) => d.coloring && Array.isArray(d.coloring.opacity_points) && d.coloring.opacity_points.length === 3, 'three opacity points');
     const added = doc.coloring.opacity_points[1];

@@ -227,6 +227,27 @@ TEST_F(ExplorerServerTest, ANewerRenderOfTheSameClientCancelsTheOlder) {
   EXPECT_EQ(firstStatus.load(), 409);
 }
 
+TEST_F(ExplorerServerTest, ResolvedColoringAndColormaps) {
+  json resolved = json::parse(get("/api/coloring")->body);
+  // The ball's dark box is the background: the colormap starts above it, the ramp with it.
+  auto range = resolved["coloring"]["range"];
+  EXPECT_GE(range[0].get<double>(), 20.0);
+  EXPECT_LE(range[1].get<double>(), 200.0);
+  EXPECT_EQ(resolved["coloring"]["opacity_points"][0][1], 0.0);
+  EXPECT_EQ(resolved["display"]["background"], 20.0);
+  put("/api/document", {{"fathom", 1}, {"coloring", {{"range", {0, 50}}, {"colormap", "magma"}}}});
+  resolved = json::parse(get("/api/coloring")->body);
+  EXPECT_EQ(resolved["coloring"]["range"], json({0.0, 50.0}));
+  EXPECT_EQ(resolved["coloring"]["colormap"], "magma");
+  EXPECT_EQ(get("/api/coloring?channel=2")->status, 400);
+
+  json maps = json::parse(get("/api/colormaps")->body);
+  ASSERT_TRUE(maps.contains("grey"));
+  EXPECT_EQ(maps["grey"].front(), json({0, 0, 0}));
+  EXPECT_EQ(maps["grey"].back(), json({255, 255, 255}));
+  EXPECT_EQ(maps["viridis"].size(), 32u);
+}
+
 TEST_F(ExplorerServerTest, HistogramsCountEveryVoxel) {
   json original = json::parse(get("/api/histogram?bins=64")->body);
   double total = 0;

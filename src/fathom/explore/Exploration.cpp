@@ -213,6 +213,26 @@ Image Exploration::slice(int axis, std::optional<int64_t> index, int channel, bo
   return renderSlice(*field, coloring, range, axis, at);
 }
 
+nlohmann::json Exploration::resolvedColoring(int channel) {
+  checkChannel(channel);
+  ColoringSettings coloring;
+  std::string mode;
+  {
+    std::lock_guard lock(mutex_);
+    coloring = document_.coloringFor(channel, volume_->channelCount());
+    mode = document_.renderSettings().mode;
+  }
+  DisplayDefaults defaults = displays_->get(channel, rangeRuleFromName(coloring.rangeRule));
+  return {{"channel", channel},
+          {"coloring", coloringSettingsTable().write(displays_->resolve(coloring, channel, mode))},
+          {"display",
+           {{"background", defaults.background.level},
+            {"noise", defaults.background.noise},
+            {"range", defaults.range},
+            {"opacity_start", defaults.opacityStart},
+            {"rule", defaults.rule}}}};
+}
+
 nlohmann::json Exploration::stats() const {
   std::lock_guard lock(mutex_);
   nlohmann::json engine = nlohmann::json::array();

@@ -81,6 +81,10 @@ class Exploration {
   // `index` absent: the middle one.
   Image slice(int axis, std::optional<int64_t> index, int channel, bool processed);
 
+  // The coloring channel `channel` is drawn with: the document's, with what it leaves open filled
+  // in from the data (ChannelDisplays), {"coloring": {...}, "display": {background, noise, rule}}.
+  nlohmann::json resolvedColoring(int channel);
+
   // Renders so far, the last frame's timings, and the session's counters per channel.
   nlohmann::json stats() const;
 

@@ -6,6 +6,7 @@
 #include <sys/socket.h>
 
 #include <charconv>
+#include <cmath>
 #include <chrono>
 #include <cstdio>
 #include <condition_variable>
@@ -20,6 +21,7 @@
 #include "fathom/explore/Exploration.h"
 #include "fathom/image/Image.h"
 #include "fathom/io/VolumeIO.h"
+#include "fathom/render/Colormap.h"
 #include "fathom/server/AccessPolicy.h"
 #include "fathom/server/EventStream.h"
 #include "fathom/server/FileRoots.h"
@@ -438,6 +440,24 @@ void ExplorerServer::State::routes() {
     std::string format = oneOf(request.has_param("format") ? request.get_param_value("format") : "png", {"png", "jpeg"}, "/format");
     sendImage(response, exploration->slice(axis, index, channel, processed), format);
   }));
+  http.Get("/api/coloring", guarded([this](const Request& request, Response& response) {
+    auto exploration = current();
+    sendJson(response, 200, exploration->resolvedColoring(int(queryInteger(request, "channel", 0, 0, 1 << 20))));
+  }));
+  http.Get("/api/colormaps", guarded([](const Request&, Response& response) {
+    // 32 stops per map, enough for a swatch or a legend drawn with linear gradients.
+    json maps = json::object();
+    for (const std::string& name : colormapNames()) {
+      Colormap colormap = Colormap::named(name);
+      json stops = json::array();
+      for (int stop = 0; stop < 32; ++stop) {
+        Rgb color = colormap.at(stop / 31.0);
+        stops.push_back({std::lround(color.r * 255), std::lround(color.g * 255), std::lround(color.b * 255)});
+      }
+      maps[name] = stops;
+    }
+    sendJson(response, 200, maps);
+  }));
   http.Get("/api/stats", guarded([this](const Request&, Response& response) {
     sendJson(response, 200, current()->stats());
   }));
@@ -481,6 +501,7 @@ ExplorerServer::ExplorerServer(ServerOptions options) : state_(std::make_unique<
     state.listeningSocket = socket;
   });
   state.http.set_keep_alive_timeout(3);
+  state.http.set_tcp_nodelay(true);
   size_t workers = size_t(std::max(2, state.options.workers));
   state.http.new_task_queue = [workers] { return new BoundedTaskQueue(workers, workers * 4); };
   state.routes();
