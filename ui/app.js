@@ -500,6 +500,7 @@ async function openFiles() {
       slices.setVolume(state.volume);
       loadOriginalHistogram();
       scheduleData();
+      loadResolvedColoring();
       viewport.requestRender();
       saveUrl();
     } catch (e) { showError(e, 'open'); } finally { progress(null); }
@@ -622,7 +623,7 @@ async function main() {
   slices.setVolume(volume);
   openFiles();
   await loadOriginalHistogram();
-  await Promise.all([loadProcessedHistogram(), loadBoundaries()]);
+  await Promise.all([loadProcessedHistogram(), loadBoundaries(), loadResolvedColoring()]);
   refreshPanels(state.doc); // slider spans follow the processed value range
   connectEvents();
   setStatus('ready');
