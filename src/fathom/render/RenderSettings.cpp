@@ -95,9 +95,9 @@ const SettingTable<ColoringSettings>& coloringSettingsTable() {
               }),
       setting(&C::rangeRule,
               withFlag(choice("range_rule", {"auto", "file", "minmax"},
-                              "the colormap's ends when `range` is not given: auto = the background level .. the 99.9th "
-                              "percentile (opacity from the background plus 3 noise deviations), file = the file's display "
-                              "range (else auto), minmax = the source channel's minimum .. maximum"),
+                              "the colormap's ends when `range` is not given: auto = from the background level plus 3 noise "
+                              "deviations (where the default opacity starts) to the 99.9th percentile, file = the file's "
+                              "display range (else auto), minmax = the source channel's minimum .. maximum (see Defaults)"),
                        "range-rule")),
       setting(&C::opacityPoints,
               withRule(withFlag(ofType(number("opacity_points", -kInfinity, kInfinity, "",
