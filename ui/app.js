@@ -306,7 +306,7 @@ function docWithView(doc) {
 }
 
 function resetView() {
-  viewport.view = normalizeView({ ...DEFAULT_VIEW, field_of_view: viewport.view.field_of_view });
+  viewport.view = normalizeView({ ...DEFAULT_VIEW, ...volumeView(), field_of_view: viewport.view.field_of_view });
   viewport.setView({});
 }
 
@@ -514,6 +514,15 @@ function showVolume() {
   $('volume-info').title = JSON.stringify(v, null, 1).slice(0, 2000);
 }
 
+// The server's first view of the volume (a patient's front, a thin slab from above): its angles.
+function volumeView() {
+  const v = (state.volume && state.volume.default_view) || {};
+  const angles = {};
+  if (typeof v.azimuth === 'number') angles.azimuth = v.azimuth;
+  if (typeof v.elevation === 'number') angles.elevation = v.elevation;
+  return angles;
+}
+
 async function main() {
   installKeys();
   const [schema, volume, serverDoc, colormaps] = await Promise.all([api.get('/api/schema'), api.get('/api/volume'),
@@ -523,7 +532,7 @@ async function main() {
   state.volume = volume;
   showVolume();
   let doc = serverDoc;
-  let view = serverDoc && serverDoc.render && serverDoc.render.view ? normalizeView(serverDoc.render.view) : normalizeView(DEFAULT_VIEW);
+  let view = normalizeView({ ...DEFAULT_VIEW, ...volumeView(), ...((serverDoc && serverDoc.render && serverDoc.render.view) || {}) });
   let fromUrl = null;
   try { fromUrl = readUrlState(); } catch (e) { showError(e, 'the link\'s state cannot be read'); }
   if (fromUrl && fromUrl.d) {

@@ -302,7 +302,11 @@ try {
     await page.click('[data-testid="view-reset"]');
     frame = await waitFull(page, frame, 'the image in the reset view');
     const reset = JSON.parse(await page.getAttribute(VIEWPORT, 'data-view'));
-    assert.deepEqual([reset.azimuth, reset.elevation, reset.zoom, reset.pan], [30, 20, 1, [0, 0]], 'the reset view');
+    // The server's first view of the volume: the bundled CT is in RAS patient coordinates, so its
+    // face (azimuth 150), not the usual corner.
+    const first = (await apiGet('/api/volume')).default_view;
+    assert.deepEqual([first.azimuth, first.elevation], [150, 20], 'the CT\'s default view');
+    assert.deepEqual([reset.azimuth, reset.elevation, reset.zoom, reset.pan], [150, 20, 1, [0, 0]], 'the reset view');
     await page.click('[data-testid="view-+x"]');
     frame = await waitFull(page, frame, 'the image along +x');
     const side = JSON.parse(await page.getAttribute(VIEWPORT, 'data-view'));

@@ -15,6 +15,7 @@
 #include "fathom/core/Parallel.h"
 #include "fathom/io/OutputFile.h"
 #include "fathom/pipeline/EvaluationMode.h"
+#include "fathom/scene/DefaultView.h"
 #include "fathom/scene/RenderScene.h"
 #include "fathom/render/Colormap.h"
 #include "fathom/render/VolumeRenderer.h"
@@ -71,6 +72,7 @@ int runRender(const RenderArgs& args) {
   // The command line overrides the document's coloring and render sections (before the scene is
   // made: the default coloring depends on the mode).
   RenderSettings flagged = tf.renderSettings();
+  applyDefaultView(flagged, tf.render, *volume);
   args.renderFlags->apply(flagged);
   tf.render = renderSettingsTable().write(flagged);
   RenderScene scene = makeRenderScene(volume, tf, options, [&](int channel, ColoringSettings& coloring) {

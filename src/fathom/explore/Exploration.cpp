@@ -6,6 +6,7 @@
 #include "fathom/core/Error.h"
 #include "fathom/document/AutoTransferFunction.h"
 #include "fathom/render/SliceRenderer.h"
+#include "fathom/scene/DefaultView.h"
 #include "fathom/scene/RenderScene.h"
 
 namespace fathom {
@@ -59,6 +60,7 @@ Exploration::Exploration(std::shared_ptr<const Volume> volume, std::string file,
   document_ = std::move(document);
   summary_ = volumeSummary(*volume_, file_);
   summary_["preview_factor"] = session_->previewFactor();
+  summary_["default_view"] = viewSettingsTable().write(defaultView(*volume_));
 }
 
 Exploration::~Exploration() = default;
@@ -115,6 +117,7 @@ Frame Exploration::render(const FrameRequest& request, const CancelToken& cancel
   {
     std::lock_guard lock(mutex_);
     settings = document_.renderSettings();
+    applyDefaultView(settings, document_.render, *volume_);
     if (!request.view.is_object()) throw ParameterError::at("/view", "must be an object");
     viewSettingsTable().readInto(request.view, settings.view, "/view");
     settings.view.width = request.width;

@@ -1,6 +1,7 @@
 #include "fathom/scene/RenderScene.h"
 
 #include "fathom/core/Error.h"
+#include "fathom/scene/DefaultView.h"
 
 namespace fathom {
 
@@ -36,6 +37,7 @@ RenderScene makeRenderScene(std::shared_ptr<const Volume> volume, const Transfer
   RenderScene scene;
   scene.session = std::make_unique<Session>(volume, transferFunction.chain(), options);
   scene.settings = transferFunction.renderSettings();
+  applyDefaultView(scene.settings, transferFunction.render, *volume);
   scene.displays = std::make_shared<ChannelDisplays>(volume);
   scene.channels = renderChannels(*scene.session, transferFunction, *scene.displays, override);
   return scene;
