@@ -1,9 +1,14 @@
 #include "fathom/document/AutoTransferFunction.h"
 
 #include <gtest/gtest.h>
+
+#include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "SyntheticMicroscopy.h"
 #include "SyntheticVolumes.h"
+#include "TestData.h"
+#include "fathom/analysis/DisplayDefaults.h"
 #include "fathom/core/Error.h"
 #include "fathom/ops/OperationRegistry.h"
 #include "fathom/document/TransferFunction.h"
@@ -97,6 +102,46 @@ TEST(AutoTransferFunction, IntervalsFromSyntheticBallsContainTheTrueIsovalues) {
                 mapThrough(tf.points, truth) <= float(tf.coloring.layers[index].high);
     EXPECT_TRUE(inside) << "iso-value " << truth << " falls outside every stretched interval";
   }
+}
+
+}  // namespace
+}  // namespace fathom
+
+namespace fathom {
+namespace {
+
+// A sparse fluorescence stack: its boundary histogram's peaks lie in the background's noise, so
+// no iso-value is a boundary; the document denoises and keeps the default coloring, which shows
+// the objects (DefaultPictureTest), instead of a box of noise.
+TEST(AutoTransferFunctionFromVolume, NoiseIsNotABoundary) {
+  test::SyntheticMicroscopyOptions options;
+  options.objectsPerChannel = 4;
+  test::SyntheticMicroscopy stack = test::makeSyntheticMicroscopy(options);
+  AutoTransferFunction tf = autoTransferFunction(stack.volume, 0, {}, {});
+  BackgroundEstimate background = estimateBackground(stack.volume.channel(0));
+  for (const Isovalue& isovalue : tf.isovalues) EXPECT_GE(isovalue.value, background.level + 3 * background.noise);
+  if (tf.noiseOnly) {
+    nlohmann::json document = toDocument(tf, "test");
+    EXPECT_EQ(document["steps"][0]["op"], "median");
+    EXPECT_FALSE(document.contains("coloring"));
+    EXPECT_TRUE(parseTransferFunction(document).steps.size() == 1);
+  }
+}
+
+// Plateaus far apart with little noise (a CT): the boundaries are kept, and the document's render
+// section holds only what autotf chose, not a view that would hide the volume's default one.
+TEST(AutoTransferFunctionFromVolume, PlateausKeepTheirBoundaries) {
+  Volume volume = test::makeVolume({48, 48, 48}, [](int64_t x, int64_t y, int64_t z) {
+    double r = std::sqrt(double((x - 24) * (x - 24) + (y - 24) * (y - 24) + (z - 24) * (z - 24)));
+    double blur = 1 / (1 + std::exp(r - 14));
+    return std::round(20 + 160 * blur + std::sin(double(x * 7 + y * 13 + z * 3)) * 2);
+  });
+  AutoTransferFunction tf = autoTransferFunction(volume, 0, {}, {});
+  ASSERT_FALSE(tf.noiseOnly);
+  ASSERT_FALSE(tf.isovalues.empty());
+  EXPECT_NEAR(tf.isovalues.front().value, 100, 30);
+  nlohmann::json document = toDocument(tf, "test");
+  EXPECT_FALSE(document["render"].contains("view"));
 }
 
 }  // namespace

@@ -38,6 +38,10 @@ int runAutotf(const AutotfArgs& args) {
     stream << document.dump(2) << "\n";
     if (!stream.flush()) throw IoError(args.output + ": cannot write");
   });
+  if (tf.noiseOnly) {
+    std::printf("%s: %s\n", args.output.c_str(), describeAutoTransferFunction(tf).c_str());
+    return 0;
+  }
   std::printf("%s: %zu layer%s\n", args.output.c_str(), tf.isovalues.size(), tf.isovalues.size() == 1 ? "" : "s");
   for (size_t index = 0; index < tf.isovalues.size(); ++index)
     std::printf("  iso-value %.4g, peak interval [%.4g, %.4g], color %.2f %.2f %.2f, opacity %.2f\n", tf.isovalues[index].value,

@@ -70,7 +70,7 @@ BackgroundEstimate estimateBackground(std::span<const float> values) {
 DisplayDefaults displayDefaults(std::span<const float> values, RangeRule rule,
                                 std::optional<std::array<double, 2>> fileRange) {
   DisplayDefaults defaults;
-  Statistics stats = computeStatistics(values, {0.999});
+  Statistics stats = computeStatistics(values, {0.999, 0.9999});
   double minimum = stats.count ? stats.min : 0, maximum = stats.count ? stats.max : 1;
   if (!(maximum > minimum)) maximum = minimum + 1;
   defaults.background = estimateBackground(values);
@@ -78,6 +78,7 @@ DisplayDefaults displayDefaults(std::span<const float> values, RangeRule rule,
   // Above the background by three noise deviations, a voxel is an object's with 99.9% confidence.
   double threshold = std::clamp(background.level + 3 * background.noise, minimum, maximum);
 
+  defaults.projectionTop = maximum;
   if (rule == RangeRule::MinMax) {
     defaults.range = {minimum, maximum};
     defaults.opacityStart = minimum;
@@ -86,16 +87,19 @@ DisplayDefaults displayDefaults(std::span<const float> values, RangeRule rule,
   }
   if (rule == RangeRule::File && fileRange) {
     defaults.range = *fileRange;
+    defaults.projectionTop = (*fileRange)[1];
     defaults.opacityStart = std::clamp(threshold, (*fileRange)[0], (*fileRange)[1]);
     defaults.rule = describe("the file's display range %g .. %g", (*fileRange)[0], (*fileRange)[1]);
     return defaults;
   }
   double high = stats.count ? stats.quantiles[0] : maximum;
+  defaults.projectionTop = std::max(high, stats.count ? stats.quantiles[1] : maximum);
   // Objects rarer than one voxel in a thousand put the 99.9th percentile in the noise: the top
   // then goes at least well above it.
   high = std::min(maximum, std::max(high, background.level + 8 * background.noise));
   double low = std::clamp(background.level, minimum, maximum);
   if (!(high > low)) {
+    defaults.projectionTop = maximum;
     defaults.range = {minimum, maximum};
     defaults.opacityStart = minimum;
     defaults.rule = describe("minimum %g .. maximum %g (no background found)", minimum, maximum);

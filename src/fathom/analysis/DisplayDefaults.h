@@ -31,7 +31,10 @@ RangeRule rangeRuleFromName(const std::string& name);  // ParameterError for oth
 
 struct DisplayDefaults {
   std::array<double, 2> range{0, 1};  // intensities at the colormap's ends
-  double opacityStart = 0;            // the default ramp is 0 up to here, 1 at range[1]
+  double opacityStart = 0;            // the default ramp is 0 up to here
+  // The colormap's top in the projections (mip, average): the 99.99th percentile, since a
+  // projection shows the upper tail of the values (a CT's MIP is bone almost everywhere).
+  double projectionTop = 1;
   BackgroundEstimate background;
   std::string rule;                   // how the range was chosen, for messages and the explorer
 };

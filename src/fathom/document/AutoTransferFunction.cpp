@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <string>
 
+#include "fathom/analysis/DisplayDefaults.h"
 #include "fathom/analysis/Smoothing.h"
 #include "fathom/core/Error.h"
 #include "fathom/render/RenderSettings.h"
@@ -124,20 +125,56 @@ AutoTransferFunction buildAutoTransferFunction(const ScaleIsovalues& scale, cons
   return result;
 }
 
+namespace {
+
+// Only what differs from the defaults, so the document says what autotf chose and the rest (the
+// view above all: a patient's front, a slab from above) stays the volume's default.
+nlohmann::json changedKeys(const nlohmann::json& value, const nlohmann::json& defaults) {
+  nlohmann::json changed = nlohmann::json::object();
+  for (const auto& [key, item] : value.items()) {
+    auto fallback = defaults.find(key);
+    if (fallback == defaults.end()) changed[key] = item;
+    else if (item.is_object() && fallback->is_object()) {
+      nlohmann::json inner = changedKeys(item, *fallback);
+      if (!inner.empty()) changed[key] = inner;
+    } else if (item != *fallback) changed[key] = item;
+  }
+  return changed;
+}
+
+}  // namespace
+
 nlohmann::json toDocument(const AutoTransferFunction& transferFunction, const std::string& description) {
+  const nlohmann::json render =
+      changedKeys(renderSettingsTable().write(transferFunction.render), renderSettingsTable().write(RenderSettings{}));
+  if (transferFunction.noiseOnly)
+    return {{"fathom", 1},
+            {"description", description},
+            {"steps", nlohmann::json::array({{{"op", "median"}, {"size", 3}}})},
+            {"render", render}};
   nlohmann::json points = nlohmann::json::array();
   for (const auto& point : transferFunction.points) points.push_back({point[0], point[1]});
   return {{"fathom", 1},
           {"description", description},
           {"steps", nlohmann::json::array({{{"op", "intensity_map"}, {"points", points}}})},
           {"coloring", coloringSettingsTable().write(transferFunction.coloring)},
-          {"render", renderSettingsTable().write(transferFunction.render)}};
+          {"render", render}};
 }
 
 AutoTransferFunction autoTransferFunction(const Volume& volume, int channel, const IsovalueOptions& options,
                                           const std::vector<int>& ranks) {
   ScaleIsovalues scale = findIsovalues(volume, channel, options);
   std::span<const float> values = volume.channel(channel);
+  if (ranks.empty()) {
+    BackgroundEstimate background = estimateBackground(values);
+    double noiseFloor = background.level + 3 * background.noise;
+    std::erase_if(scale.peaks, [&](const Isovalue& peak) { return peak.value < noiseFloor; });
+    if (scale.peaks.empty()) {
+      AutoTransferFunction noiseOnly;
+      noiseOnly.noiseOnly = true;
+      return noiseOnly;
+    }
+  }
   // Finely binned (whole values for 8/16-bit data): the valleys between plateaus must not be
   // blurred by the coarse bins of the boundary histogram.
   Histogram density = computeHistogram(values, {.bins = 4096, .integerValues = holdsWholeNumbers(values)});
@@ -145,6 +182,8 @@ AutoTransferFunction autoTransferFunction(const Volume& volume, int channel, con
 }
 
 std::string describeAutoTransferFunction(const AutoTransferFunction& transferFunction) {
+  if (transferFunction.noiseOnly)
+    return "no boundary above the background's noise: denoised (median 3), shown with the default coloring";
   std::string description = "boundary iso-values";
   for (const Isovalue& isovalue : transferFunction.isovalues) {
     char text[96];

@@ -19,6 +19,10 @@ struct AutoTransferFunction {
   ControlPoints points;             // intensity_map control points, original units -> [0, 1], monotonic
   ColoringSettings coloring;        // one layer per iso-value, in output units
   RenderSettings render;
+  // Set when every boundary peak lay within the background's noise (a sparse fluorescence stack):
+  // then no iso-value is used, and the document denoises (median 3) and keeps the default
+  // coloring, which shows objects above the background (analysis/DisplayDefaults.h).
+  bool noiseOnly = false;
 };
 
 // `ranks`: 1-based ranks of the peaks to keep (by prominence, as `fathom isovalues` lists them);
@@ -31,6 +35,8 @@ AutoTransferFunction buildAutoTransferFunction(const ScaleIsovalues& scale, cons
 
 // The whole analysis, as `fathom autotf` and the explorer run it: the boundary iso-values of
 // `channel` at scale `options.sigma`, and the volume's finely binned histogram for the valleys.
+// Without `ranks`, peaks below the background level plus three noise deviations are noise, not
+// boundaries, and are left out (noiseOnly when none is left).
 AutoTransferFunction autoTransferFunction(const Volume& volume, int channel, const IsovalueOptions& options,
                                           const std::vector<int>& ranks);
 // "boundary iso-values 20 [12, 31] ...": what a document made from it says of itself.
