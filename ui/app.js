@@ -2,6 +2,7 @@
 // edits to the document (each change PUT to the server, undoable), the viewport and the URL.
 
 import { api, withToken } from './api.js';
+import { TurntableExport } from './turntable.js';
 import { DocumentHistory } from './history.js';
 import { Viewport, AXIS_VIEWS, DEFAULT_VIEW, normalizeView } from './viewport.js';
 import { ChainEditor } from './chain.js';
@@ -340,6 +341,19 @@ async function snapshot() {
   } catch (e) { showError(e, 'snapshot'); } finally { progress(null); }
 }
 
+let turntable = null;
+async function recordTurntable() {
+  if (turntable && turntable.running) { turntable.cancel(); return; }
+  turntable = new TurntableExport({ viewport, getDocument: () => state.doc, onProgress: (f) => progress(f, `turntable ${Math.round(f * 100)} %`) });
+  const button = $('turntable');
+  button.textContent = 'Cancel';
+  try {
+    const { blob, frames, width, height } = await turntable.record({ frames: Number($('turntable-frames').value) || 72 });
+    download(blob, `fathom-turntable-${width}x${height}.webm`);
+    setStatus(`turntable of ${frames} frames downloaded`);
+  } catch (e) { showError(e, 'turntable'); } finally { progress(null); button.textContent = 'Turntable'; }
+}
+
 async function autoTF() {
   const button = $('autotf');
   button.disabled = true;
@@ -435,6 +449,7 @@ function installKeys() {
       case 'z': viewport.setView(AXIS_VIEWS['+z']); break;
       case 'Z': viewport.setView(AXIS_VIEWS['-z']); break;
       case 's': case 'S': snapshot(); break;
+      case 't': case 'T': recordTurntable(); break;
       case 'ArrowLeft': viewport.setView({ azimuth: v.azimuth + 5 }); break;
       case 'ArrowRight': viewport.setView({ azimuth: v.azimuth - 5 }); break;
       case 'ArrowUp': viewport.setView({ elevation: Math.min(90, v.elevation + 5) }); break;
@@ -615,6 +630,7 @@ async function main() {
   $('undo').addEventListener('click', undo);
   $('redo').addEventListener('click', redo);
   $('snapshot').addEventListener('click', snapshot);
+  $('turntable').addEventListener('click', recordTurntable);
   $('doc-download').addEventListener('click', () => download(new Blob([JSON.stringify(docWithView(state.doc), null, 2) + '\n'], { type: 'application/json' }), 'transfer-function.json'));
   $('doc-upload').addEventListener('change', () => { const f = $('doc-upload').files[0]; $('doc-upload').value = ''; if (f) uploadDocument(f); });
   $('doc-save').addEventListener('click', saveOnServer);

@@ -90,9 +90,11 @@ export class Overlays {
     parts.push(`${fps ? fps.toFixed(1) : '–'} fps`);
     if (timings && typeof timings.total_ms === 'number') {
       parts.push(`${formatNumber(Math.round(timings.total_ms * 10) / 10)} ms server`);
-      if (typeof timings.evaluate_ms === 'number' && typeof timings.trace_ms === 'number') parts.push(`eval ${Math.round(timings.evaluate_ms)} · trace ${Math.round(timings.trace_ms)}`);
+      if (typeof timings.prepare_ms === 'number' && typeof timings.trace_ms === 'number') parts.push(`prepare ${Math.round(timings.prepare_ms)} · trace ${Math.round(timings.trace_ms)}`);
     }
     parts.push(`${Math.round(ms)} ms round trip`);
+    if (timings && typeof timings.bricks_computed === 'number')
+      parts.push(`${timings.bricks_computed} bricks computed · cache ${formatNumber(Math.round(timings.cache_bytes / 1e5) / 10)} MB`);
     parts.push(`${quality}${timings && timings.level ? ` (level ${timings.level})` : ''} ${width}×${height}`);
     this.stats.textContent = parts.join(' · ');
     this.stats.dataset.quality = quality;

@@ -491,6 +491,19 @@ try {
     await page.selectOption('[data-testid="snapshot-scale"]', '1');
   });
 
+  await test('a turntable downloads a WebM video of one turn', async () => {
+    await page.selectOption('[data-testid="turntable-frames"]', '12');
+    const [download] = await Promise.all([page.waitForEvent('download', { timeout: 60000 }), page.click('[data-testid="turntable"]')]);
+    const file = path.join(tmp, 'turntable.webm');
+    await download.saveAs(file);
+    const bytes = fs.readFileSync(file);
+    // A Matroska/WebM file starts with the EBML magic and names its doc type.
+    assert.ok(bytes.length > 2000, `the video has ${bytes.length} bytes`);
+    assert.deepEqual([...bytes.subarray(0, 4)], [0x1a, 0x45, 0xdf, 0xa3], 'the EBML magic');
+    assert.ok(bytes.subarray(0, 64).includes(Buffer.from('webm')), 'the doc type webm');
+    await page.waitForFunction(() => document.querySelector('[data-testid="turntable"]').textContent === 'Turntable');
+  });
+
   await test('clicking a slice moves the other two slices there', async () => {
     const img = page.locator('[data-testid="slice-z-original"]');
     await img.scrollIntoViewIfNeeded();

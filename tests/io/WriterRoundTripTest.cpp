@@ -64,7 +64,7 @@ TEST_P(WriterRoundTrip, ReadsBackExactly) {
     // TIFF stores x/y spacing as a rational pixels-per-unit: use spacings whose inverse is exact.
     if (!param.keepsOrientation) volume.grid().spacing = {0.5, 0.25, 2.25};
     WriteOptions options;
-    options.compress = param.compress;
+    options.compression = param.compress ? WriteOptions::Compression::Best : WriteOptions::Compression::None;
     writeVolume(volume, folder / param.file, options);
     Volume read = readVolume(folder / param.file);
     if (!param.keepsOrientation) {

@@ -396,5 +396,50 @@ TEST_F(ExplorerServerTest, ManyConcurrentClientsGetNoErrors) {
   EXPECT_EQ(answered.load(), kClients * kEach);
 }
 
+TEST_F(ExplorerServerTest, EditsRendersAndAnalysesAtOnceNeverFail) {
+  // Clients editing the document while others render both levels, read histograms of the
+  // processed field and slices: each request is answered, with 200, or 409 for a render an edit
+  // superseded, never an error or a crash.
+  constexpr int kClients = 8, kEach = 40;
+  std::atomic<int> failures{0}, superseded{0};
+  std::vector<std::thread> clients;
+  for (int index = 0; index < kClients; ++index)
+    clients.emplace_back([&, index] {
+      httplib::Client own("127.0.0.1", port);
+      own.set_read_timeout(60);
+      for (int request = 0; request < kEach; ++request) {
+        auto send = [&]() -> httplib::Result {
+          switch ((index + request) % 5) {
+            case 0: {
+              json document{{"fathom", 1},
+                            {"steps", {{{"op", "gaussian"}, {"sigma", 0.5 + 0.1 * ((index * kEach + request) % 20)}}}}};
+              return own.Put("/api/document", headers, document.dump(), "application/json");
+            }
+            case 1:
+              return own.Post("/api/render", headers,
+                              json{{"width", 40}, {"height", 40}, {"client", "c" + std::to_string(index)}}.dump(), "application/json");
+            case 2:
+              return own.Post("/api/render", headers, json{{"width", 40}, {"height", 40}, {"quality", "preview"}}.dump(),
+                              "application/json");
+            case 3: return own.Get("/api/histogram?processed=1&bins=32", headers);
+            default: return own.Get("/api/slice?axis=y&processed=1", headers);
+          }
+        };
+        httplib::Result answer = send();
+        if (answer && answer->status == 409) ++superseded;
+        else if (!answer || answer->status != 200) {
+          ++failures;
+          std::fprintf(stderr, "%s\n", answer ? (std::to_string(answer->status) + " " + answer->body).c_str()
+                                                 : httplib::to_string(answer.error()).c_str());
+        }
+      }
+    });
+  for (auto& client : clients) client.join();
+  EXPECT_EQ(failures.load(), 0);
+  // The server still answers, with the last document.
+  EXPECT_EQ(get("/api/volume")->status, 200);
+  EXPECT_EQ(post("/api/render", {{"width", 16}, {"height", 16}})->status, 200);
+}
+
 }  // namespace
 }  // namespace fathom

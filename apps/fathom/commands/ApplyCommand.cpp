@@ -30,6 +30,7 @@ struct ApplyArgs {
   int channel = -1;
   bool stats = false;
   bool force = false;
+  std::string compress = "none";
 };
 
 // One line on a terminal, nothing otherwise.
@@ -94,6 +95,9 @@ int runApply(const ApplyArgs& args) {
 
   WriteOptions writeOptions;
   writeOptions.overwrite = args.force;
+  writeOptions.compression = args.compress == "best"   ? WriteOptions::Compression::Best
+                             : args.compress == "fast" ? WriteOptions::Compression::Fast
+                                                       : WriteOptions::Compression::None;
   writeVolume(applied.output, args.output, writeOptions);
 
   if (args.stats) {
@@ -120,6 +124,10 @@ void addApplyCommand(CLI::App& app, Action& action) {
   command->add_option("--channel", args->channel, "process only this channel (default: all)")->check(CLI::NonNegativeNumber);
   command->add_flag("--stats", args->stats, "print per-step counters as JSON");
   command->add_flag("--force", args->force, "replace OUT if it exists");
+  command->add_option("--compress", args->compress,
+                      "none (default, as ITK: float voxels compress by a quarter at seconds per volume), fast "
+                      "(deflate level 1) or best (level 9); .nii.gz is always gzip")
+      ->check(CLI::IsMember({"none", "fast", "best"}));
   command->callback([&action, args] { action = [args] { return runApply(*args); }; });
 }
 

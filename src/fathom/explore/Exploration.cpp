@@ -152,6 +152,16 @@ Frame Exploration::render(const FrameRequest& request, const CancelToken& cancel
                    {"rays", stats.rays},
                    {"samples", stats.samples},
                    {"touched_fraction", stats.touchedFraction()}};
+  // What the stats overlay shows: the bricks the chain has computed so far and what its caches hold.
+  uint64_t bricks = 0;
+  uint64_t cacheBytes = 0;
+  for (int channel = 0; channel < volume_->channelCount(); ++channel) {
+    SessionStats counters = session_->stats(channel);
+    for (const StepStats& step : counters.steps) bricks += step.bricksComputed;
+    cacheBytes = std::max(cacheBytes, counters.bytesHeld);  // the caches are shared by the channels
+  }
+  frame.timings["bricks_computed"] = bricks;
+  frame.timings["cache_bytes"] = cacheBytes;
   ++renders_;
   std::lock_guard stateLock(mutex_);
   lastTimings_ = frame.timings;

@@ -146,9 +146,9 @@ std::vector<uint8_t> bunzip2Bytes(std::span<const uint8_t> compressed, uint64_t 
 }
 
 namespace {
-std::vector<uint8_t> deflateWith(std::span<const uint8_t> data, int windowBits, const std::string& what) {
+std::vector<uint8_t> deflateWith(std::span<const uint8_t> data, int windowBits, const std::string& what, int level) {
   z_stream stream{};
-  if (deflateInit2(&stream, 6, Z_DEFLATED, windowBits, 8, Z_DEFAULT_STRATEGY) != Z_OK)
+  if (deflateInit2(&stream, level, Z_DEFLATED, windowBits, 8, Z_DEFAULT_STRATEGY) != Z_OK)
     throw Error(what + ": cannot initialize zlib");
   std::vector<uint8_t> output(deflateBound(&stream, uLong(std::min<uint64_t>(data.size(), ULONG_MAX))) + 64);
   uint64_t consumed = 0;
@@ -176,12 +176,12 @@ std::vector<uint8_t> deflateWith(std::span<const uint8_t> data, int windowBits, 
 }
 }  // namespace
 
-std::vector<uint8_t> gzipBytes(std::span<const uint8_t> data, const std::string& what) {
-  return deflateWith(data, 15 + 16, what);
+std::vector<uint8_t> gzipBytes(std::span<const uint8_t> data, const std::string& what, int level) {
+  return deflateWith(data, 15 + 16, what, level);
 }
 
-std::vector<uint8_t> zlibBytes(std::span<const uint8_t> data, const std::string& what) {
-  return deflateWith(data, 15, what);
+std::vector<uint8_t> zlibBytes(std::span<const uint8_t> data, const std::string& what, int level) {
+  return deflateWith(data, 15, what, level);
 }
 
 }  // namespace fathom

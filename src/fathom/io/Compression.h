@@ -17,8 +17,9 @@ std::vector<uint8_t> bunzip2Bytes(std::span<const uint8_t> compressed, uint64_t 
                                   const std::string& what);
 
 // Compressors for the writers: gzip members (NRRD, .nii.gz) and zlib streams (MetaImage .zraw).
-std::vector<uint8_t> gzipBytes(std::span<const uint8_t> data, const std::string& what);
-std::vector<uint8_t> zlibBytes(std::span<const uint8_t> data, const std::string& what);
+// `level`: deflate's 1 (fast) .. 9 (best).
+std::vector<uint8_t> gzipBytes(std::span<const uint8_t> data, const std::string& what, int level = 6);
+std::vector<uint8_t> zlibBytes(std::span<const uint8_t> data, const std::string& what, int level = 6);
 
 bool looksGzipped(std::span<const uint8_t> bytes);
 

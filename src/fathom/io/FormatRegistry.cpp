@@ -87,9 +87,9 @@ const std::vector<FormatInfo>& table() {
        .trustExtension = true,
        .read = [](const Path& path, const ReadOptions&) { return readNrrd(path); },
        .write = [](const Volume& volume, const Path& temporary, const Path& target,
-                   const WriteOptions& options) { writeNrrd(volume, temporary, target, options.compress); },
+                   const WriteOptions& options) { writeNrrd(volume, temporary, target, deflateLevel(options.compression)); },
        .writeExtensions = {".nrrd"},
-       .compression = "gzip",
+       .compression = "gzip (with --compress)",
        .keeps = {.spacing = true, .origin = true, .orientation = true, .channels = true, .unit = true}},
       {.name = "metaimage",
        .title = "MetaImage",
@@ -102,10 +102,10 @@ const std::vector<FormatInfo>& table() {
        // .mhd writes its data beside the header, under the same no-clobber rule as the header.
        .write = [](const Volume& volume, const Path& temporary, const Path& target,
                    const WriteOptions& options) {
-         writeMetaImage(volume, temporary, target, options.compress, options.overwrite);
+         writeMetaImage(volume, temporary, target, deflateLevel(options.compression), options.overwrite);
        },
        .writeExtensions = {".mha", ".mhd"},
-       .compression = "zlib (.mhd: data in .zraw, else .raw)",
+       .compression = "zlib with --compress (.mhd: data in .zraw, else .raw)",
        .keeps = {.spacing = true, .origin = true, .orientation = true, .channels = true}},
       {.name = "nifti",
        .title = "NIfTI",
@@ -115,11 +115,13 @@ const std::vector<FormatInfo>& table() {
        .matches = isNifti,
        .trustExtension = true,
        .read = [](const Path& path, const ReadOptions&) { return readNifti(path); },
-       // Tools tell .nii from .nii.gz by the name, so the name decides, not `compress`.
+       // Tools tell .nii from .nii.gz by the name, so the name decides whether; the option how much.
        .write = [](const Volume& volume, const Path& temporary, const Path& target,
-                   const WriteOptions&) { writeNifti(volume, temporary, endsInGz(target)); },
+                   const WriteOptions& options) {
+         writeNifti(volume, temporary, endsInGz(target) ? std::max(1, deflateLevel(options.compression)) : 0);
+       },
        .writeExtensions = {".nii", ".nii.gz"},
-       .compression = "gzip when the name ends in .gz (the name decides)",
+       .compression = "gzip when the name ends in .gz (the name decides; --compress best for level 9)",
        .keeps = {.spacing = true, .origin = true, .orientation = true, .channels = true, .unit = true,
                  .displayRange = "cal_min/cal_max read, not written"}},
       {.name = "dicom",
@@ -145,9 +147,9 @@ const std::vector<FormatInfo>& table() {
        .read = [](const Path& path, const ReadOptions&) { return readTiff(path); },
        .readSeries = readTiffFolder,
        .write = [](const Volume& volume, const Path& temporary, const Path&,
-                   const WriteOptions& options) { writeTiffStack(volume, temporary, options.compress); },
+                   const WriteOptions& options) { writeTiffStack(volume, temporary, deflateLevel(options.compression)); },
        .writeExtensions = {".tif", ".tiff"},
-       .compression = "deflate",
+       .compression = "deflate (with --compress)",
        .keeps = {.spacing = true, .channels = true, .unit = true, .displayRange = "ImageJ min/max, written and read"}},
       {.name = "vtk",
        .title = "VTK legacy",

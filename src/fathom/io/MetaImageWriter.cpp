@@ -25,10 +25,11 @@ void writeBytes(const std::filesystem::path& target, const std::string& header, 
 }  // namespace
 
 void writeMetaImage(const Volume& volume, const std::filesystem::path& target, const std::filesystem::path& finalPath,
-                    bool compress, bool overwrite) {
+                    int level, bool overwrite) {
+  const bool compress = level > 0;
   const Grid& grid = volume.grid();
   std::vector<uint8_t> data = interleavedFloatBytes(volume);
-  if (compress) data = zlibBytes(data, finalPath.string());
+  if (compress) data = zlibBytes(data, finalPath.string(), level);
   bool local = toLower(finalPath.extension().string()) != ".mhd";
   std::string header = "ObjectType = Image\nNDims = 3\nBinaryData = True\nBinaryDataByteOrderMSB = False\n";
   header += std::string("CompressedData = ") + (compress ? "True" : "False") + "\n";

@@ -60,7 +60,8 @@ void rotationToQuaternion(double r[3][3], double& qfac, double& b, double& c, do
 
 }  // namespace
 
-void writeNifti(const Volume& volume, const std::filesystem::path& target, bool compress) {
+void writeNifti(const Volume& volume, const std::filesystem::path& target, int level) {
+  const bool compress = level > 0;
   const Grid& grid = volume.grid();
   std::vector<uint8_t> header(352, 0);
   uint8_t* p = header.data();
@@ -109,7 +110,7 @@ void writeNifti(const Volume& volume, const std::filesystem::path& target, bool 
   std::vector<uint8_t> file = header;
   std::vector<uint8_t> data = planarFloatBytes(volume);
   file.insert(file.end(), data.begin(), data.end());
-  if (compress) file = gzipBytes(file, target.string());
+  if (compress) file = gzipBytes(file, target.string(), level);
   std::ofstream stream(target, std::ios::binary);
   if (!stream) throw IoError(target.string() + ": cannot open for writing");
   stream.write(reinterpret_cast<const char*>(file.data()), std::streamsize(file.size()));

@@ -10,6 +10,15 @@
 
 namespace fathom {
 
+int deflateLevel(WriteOptions::Compression compression) {
+  switch (compression) {
+    case WriteOptions::Compression::None: return 0;
+    case WriteOptions::Compression::Fast: return 1;
+    case WriteOptions::Compression::Best: return 9;
+  }
+  return 0;
+}
+
 std::string exactNumber(double value) {
   char text[40];
   std::snprintf(text, sizeof text, "%.17g", value);
@@ -27,7 +36,8 @@ std::string joinNumbers(std::initializer_list<double> values, const char* separa
 }
 
 void writeNrrd(const Volume& volume, const std::filesystem::path& target, const std::filesystem::path& finalPath,
-               bool compress) {
+               int level) {
+  const bool compress = level > 0;
   const Grid& grid = volume.grid();
   const bool vector = volume.channelCount() > 1;
   std::string header = "NRRD0004\n# Complete NRRD file format specification at:\n"
@@ -64,7 +74,7 @@ void writeNrrd(const Volume& volume, const std::filesystem::path& target, const 
     header += "space units: \"" + grid.unit + "\" \"" + grid.unit + "\" \"" + grid.unit + "\"\n";
   header += "\n";
   std::vector<uint8_t> data = interleavedFloatBytes(volume);
-  if (compress) data = gzipBytes(data, finalPath.string());
+  if (compress) data = gzipBytes(data, finalPath.string(), level);
   std::ofstream stream(target, std::ios::binary);
   if (!stream) throw IoError(finalPath.string() + ": cannot open for writing");
   stream.write(header.data(), std::streamsize(header.size()));

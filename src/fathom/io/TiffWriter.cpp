@@ -10,7 +10,8 @@
 
 namespace fathom {
 
-void writeTiffStack(const Volume& volume, const std::filesystem::path& target, bool compress) {
+void writeTiffStack(const Volume& volume, const std::filesystem::path& target, int level) {
+  const bool compress = level > 0;
   const Grid& grid = volume.grid();
   const int channels = volume.channelCount();
   const uint64_t plane = uint64_t(grid.dims.x) * uint64_t(grid.dims.y);
@@ -46,6 +47,7 @@ void writeTiffStack(const Volume& volume, const std::filesystem::path& target, b
       TIFFSetField(tiff, TIFFTAG_PHOTOMETRIC, PHOTOMETRIC_MINISBLACK);
       TIFFSetField(tiff, TIFFTAG_PLANARCONFIG, PLANARCONFIG_CONTIG);
       TIFFSetField(tiff, TIFFTAG_COMPRESSION, compress ? COMPRESSION_ADOBE_DEFLATE : COMPRESSION_NONE);
+      if (compress) TIFFSetField(tiff, TIFFTAG_ZIPQUALITY, level);
       TIFFSetField(tiff, TIFFTAG_ROWSPERSTRIP, TIFFDefaultStripSize(tiff, 0));
       TIFFSetField(tiff, TIFFTAG_XRESOLUTION, float(1.0 / grid.spacing.x));
       TIFFSetField(tiff, TIFFTAG_YRESOLUTION, float(1.0 / grid.spacing.y));

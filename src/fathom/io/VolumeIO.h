@@ -32,7 +32,11 @@ Volume readVolume(const std::filesystem::path& path, const ReadOptions& options 
 struct WriteOptions {
   bool overwrite = false;  // without it, an existing file is never replaced (IoError)
   std::string format;      // a writable format's registry name; empty = from the extension
-  bool compress = true;    // each format's own compression (its registry entry says which)
+  // Each format's own compression (its registry entry says which), as deflate levels: none by
+  // default, as ITK writes, since compressing float voxels saves a quarter of the bytes and costs
+  // seconds (7 s of 8 for a 256^3 volume); fast = level 1, best = level 9.
+  enum class Compression { None, Fast, Best };
+  Compression compression = Compression::None;
 };
 
 void writeVolume(const Volume& volume, const std::filesystem::path& path, const WriteOptions& options = {});

@@ -8,11 +8,14 @@
 namespace fathom {
 
 void writeNrrd(const Volume& volume, const std::filesystem::path& target, const std::filesystem::path& finalPath,
-               bool compress);
+               int level);
 void writeMetaImage(const Volume& volume, const std::filesystem::path& target, const std::filesystem::path& finalPath,
-                    bool compress, bool overwrite);
-void writeNifti(const Volume& volume, const std::filesystem::path& target, bool compress);
-void writeTiffStack(const Volume& volume, const std::filesystem::path& target, bool compress);
+                    int level, bool overwrite);
+void writeNifti(const Volume& volume, const std::filesystem::path& target, int level);
+void writeTiffStack(const Volume& volume, const std::filesystem::path& target, int level);
+
+// The deflate level of WriteOptions::compression (0: none).
+int deflateLevel(WriteOptions::Compression compression);
 
 // "%.17g" for doubles: enough digits to read back the same value.
 std::string exactNumber(double value);
