@@ -18,6 +18,7 @@
 #include "fathom/scene/DefaultView.h"
 #include "fathom/scene/RenderScene.h"
 #include "fathom/render/Colormap.h"
+#include "fathom/render/ScaleBar.h"
 #include "fathom/render/VolumeRenderer.h"
 
 namespace fathom::app {
@@ -32,7 +33,7 @@ struct RenderArgs {
   std::unique_ptr<SettingFlags<RenderSettings>> renderFlags;
   std::unique_ptr<SettingFlags<ColoringSettings>> coloringFlags;
   std::optional<int> channel;
-  bool stats = false, force = false, preview = false;
+  bool stats = false, force = false, preview = false, scaleBar = false;
   int turntable = 0;
   int jpegQuality = 90;
 };
@@ -104,6 +105,9 @@ int runRender(const RenderArgs& args) {
     total.skippedSamples += stats.skippedSamples;
     total.touchedVoxels = std::max(total.touchedVoxels, stats.touchedVoxels);
     total.totalVoxels = stats.totalVoxels;
+    if (args.scaleBar)
+      drawScaleBar(image, centerPixelSize(frameSettings, volume->grid()),
+                   volume->grid().unit, frameSettings.view.perspective);
     auto encodeStart = std::chrono::steady_clock::now();
     std::filesystem::path path = args.turntable > 0 ? framePath(output, frame) : output;
     writeImage(image, path, args.force, args.jpegQuality);
@@ -158,6 +162,8 @@ void addRenderCommand(CLI::App& app, Action& action) {
   command->add_option("--jpeg-quality", args->jpegQuality, "JPEG quality 1..100 (default 90)")->check(CLI::Range(1, 100));
   command->add_flag("--preview", args->preview,
                     "render the preview level: the volume downsampled (2x for 256^3), the chain's voxel lengths scaled");
+  command->add_flag("--scale-bar", args->scaleBar,
+                    "draw a scale bar in the volume's physical unit (exact when orthographic, at the center otherwise)");
   command->add_flag("--stats", args->stats, "print timings and work counts as JSON");
   command->add_flag("--force", args->force, "overwrite existing images");
   command->callback([args, &action] { action = [args] { return runRender(*args); }; });
