@@ -48,6 +48,9 @@ export class Viewport {
     this.view = normalizeView(options.view);
     this.inFlight = null;       // the request being rendered
     this.wanted = null;         // the newest wish not yet sent: {quality}
+    this.refineTimer = null;
+    this.refine = true;        // refine a still view (scheduleRefine)
+    this.refineDelay = 1500;   // ms of stillness first
     this.fullTimer = null;
     this.lastSend = 0;
     this.frameTimes = [];
@@ -79,6 +82,7 @@ export class Viewport {
   requestRender({ interactive = false } = {}) {
     this.generation++;
     clearTimeout(this.fullTimer);
+    clearTimeout(this.refineTimer);
     if (interactive) {
       this.wanted = { quality: 'preview' };
       this.fullTimer = setTimeout(() => { this.fullTimer = null; this.wanted = { quality: 'full' }; this.generation++; this.pump(); }, this.fullDelay);
@@ -88,7 +92,7 @@ export class Viewport {
     this.pump();
   }
 
-  get busy() { return !!(this.inFlight || this.wanted || this.fullTimer); }
+  get busy() { return !!((this.inFlight && !(this.inFlight.samples > 1)) || this.wanted || this.fullTimer); }
 
   updateBusy() {
     const busy = this.busy;
@@ -98,7 +102,8 @@ export class Viewport {
 
   pump() {
     this.updateBusy();
-    if (this.inFlight || !this.wanted) return;
+    // A refinement in flight does not hold a new request back: the server cancels it (same client).
+    if ((this.inFlight && !(this.inFlight.samples > 1)) || !this.wanted) return;
     const wish = this.wanted;
     if (wish.quality === 'preview') {
       // Keep to the frame-rate target: no more than one preview per frame period.
@@ -124,6 +129,7 @@ export class Viewport {
       format: preview ? 'jpeg' : 'png',
       client: this.client,
     };
+    if (wish.samples > 1) body.samples = wish.samples;
     const doc = this.getDocument();
     if (doc) body.document = doc;
     const started = performance.now();
@@ -137,15 +143,30 @@ export class Viewport {
       // A newer wish already answered (or a full image shown after this preview was sent): drop it.
       if (generation >= this.shownGeneration) {
         this.shownGeneration = generation;
-        this.show(blob, { timings, quality: body.quality, ms, view, width, height });
+        this.show(blob, { timings, quality: wish.samples > 1 ? 'refined' : body.quality, ms, view, width, height });
+        if (!preview && !(wish.samples > 1)) this.scheduleRefine(generation);
       }
     } catch (e) {
       if (e.status !== 409) this.onError(e);
     } finally {
-      this.inFlight = null;
+      if (this.inFlight === body) this.inFlight = null;
       this.pump();
       this.updateBusy();
     }
+  }
+
+  /**
+   * Once the view has been still for a while after a full image, the same view averaged over 4
+   * sets of ray offsets (the server's `samples`): the grain of jittered sampling goes away. Not
+   * counted as busy; any new request cancels it (same client: the server supersedes it).
+   */
+  scheduleRefine(generation) {
+    clearTimeout(this.refineTimer);
+    if (!this.refine) return;
+    this.refineTimer = setTimeout(() => {
+      if (generation !== this.generation || this.inFlight || this.wanted) return;
+      this.send({ quality: 'full', samples: 4 });
+    }, this.refineDelay);
   }
 
   /** Adapts the preview's scale so that a preview round trip fits the frame period. */

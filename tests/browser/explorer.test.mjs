@@ -118,7 +118,9 @@ async function waitFull(page, after, what = 'a full-quality image') {
   try {
     await page.waitForFunction((n) => {
       const img = document.querySelector('[data-testid="viewport"]');
-      return Number(img.dataset.frame) > n && img.dataset.quality === 'full' && img.dataset.busy === '0' && img.complete && img.naturalWidth > 0;
+      // A refined image (4 sets of ray offsets averaged, once the view is still) is full quality too.
+      const full = img.dataset.quality === 'full' || img.dataset.quality === 'refined';
+      return Number(img.dataset.frame) > n && full && img.dataset.busy === '0' && img.complete && img.naturalWidth > 0;
     }, after, { timeout: 30000, polling: 50 });
   } catch (e) {
     const state = await page.evaluate(() => ({ ...document.querySelector('[data-testid="viewport"]').dataset, error: document.querySelector('[data-testid="error"]').textContent }));
@@ -604,6 +606,24 @@ try {
     assert.ok(await page.isVisible('[data-testid="layer-0"]'), 'the layer list after the reload');
   });
 
+  await test('a still view is refined: 4 sets of ray offsets averaged, close to the full image', async () => {
+    // A new view (the arrow key turns it by 5 degrees): its single-offset full image first.
+    const before = await frameNumber(page);
+    await page.keyboard.press('ArrowLeft');
+    await page.waitForFunction((n) => {
+      const img = document.querySelector('[data-testid="viewport"]');
+      return Number(img.dataset.frame) > n && img.dataset.quality === 'full' && img.complete;
+    }, before, { timeout: 30000, polling: 20 });
+    const full = await viewportPixels(page);
+    await page.waitForFunction(() => document.querySelector('[data-testid="viewport"]').dataset.quality === 'refined',
+      null, { timeout: 20000, polling: 100 });
+    const refined = await viewportPixels(page);
+    assert.deepEqual([refined.width, refined.height], [full.width, full.height], 'the refined image\'s size');
+    const difference = thumbDiff(full, refined);
+    assert.ok(difference < 4, `the refined image differs from the full one by ${difference.toFixed(2)} levels on average`);
+    frame = await frameNumber(page);
+  });
+
   await test('the full-quality viewport image matches `fathom render` of the same document and view', async () => {
     frame = await waitFull(page, frame - 1, 'a still image');
     const view = JSON.parse(await page.getAttribute(VIEWPORT, 'data-view'));
@@ -612,7 +632,9 @@ try {
     const docFile = path.join(tmp, 'page-document.json');
     fs.writeFileSync(docFile, JSON.stringify(doc, null, 1));
     const ref = path.join(tmp, 'ref.png');
-    await run(fathom, ['render', volume, '--tf', docFile, '--size', `${w}x${h}`, '--azimuth', String(view.azimuth), '--elevation', String(view.elevation),
+    // A refined viewport image is the average of 4 sets of ray offsets: so is the reference then.
+    const samples = (await page.getAttribute(VIEWPORT, 'data-quality')) === 'refined' ? ['--samples', '4'] : [];
+    await run(fathom, ['render', volume, ...samples, '--tf', docFile, '--size', `${w}x${h}`, '--azimuth', String(view.azimuth), '--elevation', String(view.elevation),
       '--zoom', String(view.zoom), '--pan', view.pan.join(','), '--projection', view.perspective ? 'perspective' : 'orthographic', '-o', ref, '--force']);
     const cmp = await compareWithPng(page, ref);
     assert.ok(!cmp.sizeMismatch, `sizes differ (viewport ${cmp.sizeMismatch && cmp.sizeMismatch.slice(0, 2)}, reference ${cmp.sizeMismatch && cmp.sizeMismatch.slice(2)})`);

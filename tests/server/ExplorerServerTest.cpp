@@ -201,7 +201,17 @@ TEST_F(ExplorerServerTest, RendersTheRequestedImage) {
   EXPECT_EQ(preview->get_header_value("Content-Type"), "image/jpeg");
   EXPECT_EQ(json::parse(preview->get_header_value("X-Fathom-Timings"))["quality"], "preview");
 
-  for (json bad : {json{{"width", 0}}, json{{"width", 9000}}, json{{"height", 1.5}}, json{{"quality", "best"}},
+  // Frames with other ray offsets averaged: close to the single frame, not the same.
+  auto single = post("/api/render", {{"width", 64}, {"height", 48}, {"format", "png"}, {"view", {{"azimuth", 40}}}});
+  auto refined = post("/api/render", {{"width", 64}, {"height", 48}, {"format", "png"}, {"samples", 4}, {"view", {{"azimuth", 40}}}});
+  ASSERT_EQ(refined->status, 200) << refined->body;
+  EXPECT_EQ(json::parse(refined->get_header_value("X-Fathom-Timings"))["samples"], 4);
+  Image one = decodePng(single->body), four = decodePng(refined->body);
+  double difference = 0;
+  for (size_t index = 0; index < one.rgba.size(); ++index) difference += std::abs(int(one.rgba[index]) - int(four.rgba[index]));
+  EXPECT_LT(difference / double(one.rgba.size()), 4.0);
+
+  for (json bad : {json{{"samples", 0}}, json{{"samples", 17}}, json{{"width", 0}}, json{{"width", 9000}}, json{{"height", 1.5}}, json{{"quality", "best"}},
                    json{{"format", "bmp"}}, json{{"view", {{"elevation", 91}}}}, json{{"view", {{"zoom", "near"}}}}}) {
     auto refused = post("/api/render", bad);
     EXPECT_EQ(refused->status, 400) << bad.dump() << " " << refused->body;

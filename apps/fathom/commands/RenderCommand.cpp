@@ -35,6 +35,7 @@ struct RenderArgs {
   std::optional<int> channel;
   bool stats = false, force = false, preview = false, scaleBar = false;
   int turntable = 0;
+  int samples = 1;
   int jpegQuality = 90;
 };
 
@@ -97,7 +98,7 @@ int runRender(const RenderArgs& args) {
     RenderSettings frameSettings = settings;
     if (args.turntable > 0) frameSettings.view.azimuth = settings.view.azimuth + 360.0 * frame / frames;
     RenderStats stats;
-    Image image = renderer.render(frameSettings, &stats);
+    Image image = renderer.renderSamples(frameSettings, args.samples, &stats);
     total.prepareSeconds += stats.prepareSeconds;
     total.traceSeconds += stats.traceSeconds;
     total.rays += stats.rays;
@@ -159,6 +160,9 @@ void addRenderCommand(CLI::App& app, Action& action) {
   command->add_option("--channel", args->channel, "render only this channel (default: all, composited)");
   command->add_option("--turntable", args->turntable, "write N frames around the volume (OUT_000.png ...), at most 3600")
       ->check(CLI::Range(0, 3600));
+  command->add_option("--samples", args->samples,
+                      "average N frames with different ray offsets (1..64): less grain on surfaces, N times the time")
+      ->check(CLI::Range(1, 64));
   command->add_option("--jpeg-quality", args->jpegQuality, "JPEG quality 1..100 (default 90)")->check(CLI::Range(1, 100));
   command->add_flag("--preview", args->preview,
                     "render the preview level: the volume downsampled (2x for 256^3), the chain's voxel lengths scaled");

@@ -139,12 +139,15 @@ Frame Exploration::render(const FrameRequest& request, const CancelToken& cancel
   RenderStats stats;
   // The preview level holds `factor` times fewer voxels along each axis; at half the image size
   // its rays still meet each of them (a multi-resolution viewer's coarse level, then the full one).
+  if (request.samples < 1 || request.samples > 16)
+    throw ParameterError::at("/samples", std::to_string(request.samples) + " is outside [1, 16]");
   Image image = request.preview && factor > 1 ? renderer.renderPreview(settings, 2, &stats, cancel)
-                                              : renderer.render(settings, &stats, cancel);
+                                              : renderer.renderSamples(settings, request.samples, &stats, cancel);
   Frame frame;
   frame.image = std::move(image);
   frame.timings = {{"quality", request.preview ? "preview" : "full"},
                    {"level", factor},
+                   {"samples", request.preview ? 1 : request.samples},
                    {"wait_ms", waitMs},
                    {"prepare_ms", stats.prepareSeconds * 1000},
                    {"trace_ms", stats.traceSeconds * 1000},

@@ -36,6 +36,7 @@ struct FrameRequest {
   nlohmann::json view = nlohmann::json::object();  // keys of the render section's view, over the document's
   int width = 512, height = 512;
   bool preview = false;  // the session's preview level at half the size, scaled up
+  int samples = 1;       // frames with different ray offsets averaged (a still refined against grain)
 };
 
 struct Frame {

@@ -47,6 +47,7 @@ struct FrameSetup {
   float inverseTwoSpacing[3];
   Vec4f maxPosition;  // dims - 1: positions beyond clamp to the edge voxels
   bool jitter;
+  uint32_t jitterSeed = 0;  // another seed, another set of offsets (frames averaged against grain)
   float background[4];
   std::vector<float> isoValues;
   std::optional<float> gradientThreshold;

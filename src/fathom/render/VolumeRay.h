@@ -28,9 +28,10 @@ struct VolumeRay {
   }
 };
 
-// A deterministic per-pixel offset in [0, 1): the same picture every time, no wood grain.
-inline float jitterOf(int x, int y) {
-  uint32_t hash = uint32_t(x) * 0x8da6b343u ^ uint32_t(y) * 0xd8163841u;
+// A deterministic per-pixel offset in [0, 1): the same picture every time for a seed, no wood
+// grain; frames of different seeds average to a picture without the grain either.
+inline float jitterOf(int x, int y, uint32_t seed = 0) {
+  uint32_t hash = uint32_t(x) * 0x8da6b343u ^ uint32_t(y) * 0xd8163841u ^ seed * 0x9e3779b9u;
   hash ^= hash >> 16;
   hash *= 0x7feb352du;
   hash ^= hash >> 15;
@@ -87,7 +88,7 @@ inline bool castRay(const FrameSetup& frame, int px, int py, VolumeRay& out) {
   out.towardsEye[0] = float(-ray.direction.x), out.towardsEye[1] = float(-ray.direction.y),
   out.towardsEye[2] = float(-ray.direction.z);
   out.tNear = tNear, out.tFar = tFar;
-  out.offset = frame.jitter ? jitterOf(px, py) : 0.f;
+  out.offset = frame.jitter ? jitterOf(px, py, frame.jitterSeed) : 0.f;
   return true;
 }
 

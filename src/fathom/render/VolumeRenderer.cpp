@@ -97,11 +97,37 @@ std::array<double, 2> VolumeRenderer::colorRange(int index) {
   return *channel.range;
 }
 
-Image VolumeRenderer::render(const RenderSettings& settings, RenderStats* stats, const CancelToken& cancel) {
+Image VolumeRenderer::renderSamples(const RenderSettings& settings, int samples, RenderStats* stats,
+                                    const CancelToken& cancel) {
+  if (samples <= 1 || !settings.jitter) return render(settings, stats, cancel);
+  std::vector<float> sum;
+  Image image;
+  RenderStats total;
+  for (int sample = 0; sample < samples; ++sample) {
+    RenderStats frameStats;
+    image = render(settings, &frameStats, cancel, uint32_t(sample));
+    if (sum.empty()) sum.assign(image.rgba.size(), 0.f);
+    for (size_t index = 0; index < sum.size(); ++index) sum[index] += image.rgba[index];
+    total.prepareSeconds += frameStats.prepareSeconds;
+    total.traceSeconds += frameStats.traceSeconds;
+    total.rays += frameStats.rays;
+    total.samples += frameStats.samples;
+    total.skippedSamples += frameStats.skippedSamples;
+    total.touchedVoxels = std::max(total.touchedVoxels, frameStats.touchedVoxels);
+    total.totalVoxels = frameStats.totalVoxels;
+  }
+  for (size_t index = 0; index < sum.size(); ++index) image.rgba[index] = uint8_t(std::lround(sum[index] / float(samples)));
+  if (stats) *stats = total;
+  return image;
+}
+
+Image VolumeRenderer::render(const RenderSettings& settings, RenderStats* stats, const CancelToken& cancel,
+                             uint32_t jitterSeed) {
   cancel.check(raycast::kRenderCancelled);
   auto start = std::chrono::steady_clock::now();
   const Grid& grid = channels_.front()->input.field->grid();
   raycast::FrameSetup frame(settings, grid, levelFactor_);
+  frame.jitterSeed = jitterSeed;
   for (size_t index = 0; index < channels_.size(); ++index) {
     Channel& channel = *channels_[index];
     if (channel.input.coloring.visible) frame.addChannel(*channel.map, channel.input.coloring, colorRange(int(index)));

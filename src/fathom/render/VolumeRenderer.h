@@ -57,7 +57,13 @@ class VolumeRenderer {
   // Renders settings.view.width x height. Throws ParameterError on bad settings, CancelledError
   // when `cancel` is cancelled (checked before the frame and per 16x16-pixel tile; the renderer
   // stays usable, and what the frame learned about the bricks is kept).
-  Image render(const RenderSettings& settings, RenderStats* stats = nullptr, const CancelToken& cancel = {});
+  // `jitterSeed` picks another set of per-pixel ray offsets (renderSamples averages several).
+  Image render(const RenderSettings& settings, RenderStats* stats = nullptr, const CancelToken& cancel = {},
+               uint32_t jitterSeed = 0);
+  // The average of `samples` frames with different ray offsets: the grain of jittered sampling
+  // (on surfaces, in thin layers) falls as 1/sqrt(samples). samples 1 is render().
+  Image renderSamples(const RenderSettings& settings, int samples, RenderStats* stats = nullptr,
+                      const CancelToken& cancel = {});
   // Renders at 1/factor of the size and scales it up: the first, fast image while a user drags.
   Image renderPreview(const RenderSettings& settings, int factor = 4, RenderStats* stats = nullptr,
                       const CancelToken& cancel = {});

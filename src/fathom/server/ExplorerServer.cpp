@@ -365,6 +365,7 @@ void ExplorerServer::State::routes() {
     frame.width = int(integerField(body, "width", 512, 1, Exploration::kMaxImageSide));
     frame.height = int(integerField(body, "height", 512, 1, Exploration::kMaxImageSide));
     frame.preview = oneOf(textField(body, "quality", "full"), {"full", "preview"}, "/quality") == "preview";
+    frame.samples = int(integerField(body, "samples", 1, 1, 16));
     std::string format = oneOf(textField(body, "format", "jpeg"), {"jpeg", "png"}, "/format");
     CancelToken cancel = supersede(textField(body, "client", ""));
     Frame rendered = exploration->render(frame, cancel);
