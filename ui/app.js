@@ -151,6 +151,13 @@ async function loadResolvedColoring() {
     const answer = await api.get('/api/coloring', { channel: 0 });
     state.resolved = answer;
     opacity.set({ resolved: answer.coloring.opacity_points || null });
+    // A document without a colormap is drawn in the channel's default one (Fiji's channel colors
+    // for hyperstacks): show that, not "grey".
+    const own = state.doc && state.doc.coloring && state.doc.coloring.colormap;
+    if (!own && answer.coloring.colormap) {
+      picker.show(answer.coloring.colormap);
+      opacity.set({ colormap: answer.coloring.colormap });
+    }
   } catch (e) { showError(e, 'the default coloring'); }
 }
 

@@ -21,6 +21,10 @@ TEST(DefaultView, APatientFacesTheCamera) {
   EXPECT_EQ(defaultView(oriented("RAS")).azimuth, 150);
   EXPECT_EQ(defaultView(oriented("LPS")).azimuth, -30);
   EXPECT_EQ(defaultView(oriented("")).azimuth, ViewSettings{}.azimuth);
+  // An axial scan (identity direction) is in patient space too.
+  Volume axial = test::makeVolume({20, 20, 20}, [](int64_t, int64_t, int64_t) { return 0.0; });
+  axial.metadata["space"] = "LPS";
+  EXPECT_EQ(defaultView(axial).azimuth, -30);
 }
 
 TEST(DefaultView, AThinSlabIsSeenFromAbove) {

@@ -8,7 +8,8 @@ ViewSettings defaultView(const Volume& volume) {
   ViewSettings view;
   const Grid& grid = volume.grid();
   auto space = volume.metadata.find("space");
-  if (grid.hasOrientation() && space != volume.metadata.end()) {
+  // The space tag alone is enough: an axial scan's index axes are the patient's axes.
+  if (space != volume.metadata.end()) {
     // The camera looks along +y at azimuth 0: from behind in RAS (+y anterior), from the front in
     // LPS (+y posterior).
     if (space->second == "RAS") view.azimuth = 150;

@@ -1,6 +1,6 @@
 #pragma once
-// The view a volume is first shown from when the document gives none. A patient's volume (its
-// grid oriented in RAS or LPS patient coordinates) faces the camera with its front, three
+// The view a volume is first shown from when the document gives none. A patient's volume (in RAS
+// or LPS patient coordinates, as NIfTI, DICOM and NRRD files say) faces the camera with its front, three
 // quarters turned, as a radiologist's 3D view opens; a thin slab (a confocal stack of 25 slices
 // over a wide field) is seen from well above, not edge-on; anything else from the usual corner.
 #include <nlohmann/json.hpp>
