@@ -146,3 +146,44 @@ TEST(AutoTransferFunctionFromVolume, PlateausKeepTheirBoundaries) {
 
 }  // namespace
 }  // namespace fathom
+
+namespace fathom {
+namespace {
+
+// A hyperstack: one entry per channel, each with its own analysis, its layers in the channel's
+// color (Fiji's: green, then magenta); the document reads back and renders.
+TEST(AutoTransferFunctionFromVolume, EachChannelGetsItsOwnLayersInItsColor) {
+  Grid grid;
+  grid.dims = {40, 40, 40};
+  Volume volume(grid, 2, VoxelType::U8);
+  for (int64_t z = 0; z < 40; ++z)
+    for (int64_t y = 0; y < 40; ++y)
+      for (int64_t x = 0; x < 40; ++x) {
+        double r = std::sqrt(double((x - 20) * (x - 20) + (y - 20) * (y - 20) + (z - 20) * (z - 20)));
+        double wiggle = std::sin(double(x * 7 + y * 13 + z * 3));
+        volume.at(x, y, z, 0) = float(std::round(10 + 150 / (1 + std::exp(r - 12)) + wiggle));
+        volume.at(x, y, z, 1) = float(std::round(30 + 200 / (1 + std::exp(r - 7)) + wiggle));
+      }
+  nlohmann::json document = autoTransferFunctionDocument(volume, -1, {}, {}, "test");
+  ASSERT_EQ(document["channels"].size(), 2u);
+  for (int channel = 0; channel < 2; ++channel) {
+    const nlohmann::json& entry = document["channels"][size_t(channel)];
+    EXPECT_EQ(entry["channel"], channel);
+    EXPECT_EQ(entry["steps"][0]["op"], "intensity_map");
+    ASSERT_FALSE(entry["coloring"]["layers"].empty());
+    const nlohmann::json& color = entry["coloring"]["layers"].back()["color"];
+    if (channel == 0) EXPECT_TRUE(color[0] == 0.0 && color[2] == 0.0 && color[1].get<double>() > 0.5) << color;  // green
+    else EXPECT_TRUE(color[1] == 0.0 && color[0].get<double>() > 0.5 && color[2].get<double>() > 0.5) << color;  // magenta
+  }
+  TransferFunction parsed = parseTransferFunction(document);
+  EXPECT_EQ(parsed.channels.size(), 2u);
+  // One channel only: the other is switched off.
+  nlohmann::json one = autoTransferFunctionDocument(volume, 1, {}, {}, "test");
+  ASSERT_EQ(one["channels"].size(), 2u);
+  EXPECT_EQ(one["channels"][0]["enabled"], false);
+  EXPECT_EQ(one["channels"][1]["steps"][0]["op"], "intensity_map");
+  EXPECT_THROW(autoTransferFunctionDocument(volume, 2, {}, {}, "test"), ParameterError);
+}
+
+}  // namespace
+}  // namespace fathom

@@ -21,7 +21,7 @@ struct AutotfArgs {
   std::string output;
   std::vector<int> peaks;
   double sigma = 1;
-  int channel = 0;
+  int channel = -1;
   bool force = false;
 };
 
@@ -30,23 +30,15 @@ int runAutotf(const AutotfArgs& args) {
   Volume volume = args.input.read();
   IsovalueOptions options;
   options.sigma = args.sigma;
-  AutoTransferFunction tf = autoTransferFunction(volume, args.channel, options, args.peaks);
-  std::string description = "fathom autotf " + args.input.path + ": " + describeAutoTransferFunction(tf);
-  nlohmann::json document = toDocument(tf, description);
+  nlohmann::json document =
+      autoTransferFunctionDocument(volume, args.channel, options, args.peaks, "fathom autotf " + args.input.path);
   writeAtomically(args.output, args.force, [&](const std::filesystem::path& temporary) {
     std::ofstream stream(temporary, std::ios::binary);
     stream << document.dump(2) << "\n";
     if (!stream.flush()) throw IoError(args.output + ": cannot write");
   });
-  if (tf.noiseOnly) {
-    std::printf("%s: %s\n", args.output.c_str(), describeAutoTransferFunction(tf).c_str());
-    return 0;
-  }
-  std::printf("%s: %zu layer%s\n", args.output.c_str(), tf.isovalues.size(), tf.isovalues.size() == 1 ? "" : "s");
-  for (size_t index = 0; index < tf.isovalues.size(); ++index)
-    std::printf("  iso-value %.4g, peak interval [%.4g, %.4g], color %.2f %.2f %.2f, opacity %.2f\n", tf.isovalues[index].value,
-                tf.isovalues[index].low, tf.isovalues[index].high, tf.coloring.layers[index].color[0],
-                tf.coloring.layers[index].color[1], tf.coloring.layers[index].color[2], tf.coloring.layers[index].opacity);
+  std::string description = document["description"];
+  std::printf("%s: %s\n", args.output.c_str(), description.substr(description.find(": ") + 2).c_str());
   return 0;
 }
 
@@ -60,7 +52,7 @@ void addAutotfCommand(CLI::App& app, Action& action) {
   command->add_option("--peaks", args->peaks, "keep these peaks (ranks as `fathom isovalues` lists them), e.g. 1,2")
       ->delimiter(',');
   command->add_option("--sigma", args->sigma, "detector scale in voxels: 0 (none) or the gaussian's sigma range (default 1)");
-  command->add_option("--channel", args->channel, "channel (default 0)");
+  command->add_option("--channel", args->channel, "only this channel (default: every channel, each with its own layers)");
   command->add_flag("--force", args->force, "replace an existing file");
   command->callback([args, &action] { action = [args] { return runAutotf(*args); }; });
 }

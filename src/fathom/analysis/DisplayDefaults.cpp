@@ -57,12 +57,24 @@ BackgroundEstimate estimateBackground(std::span<const float> values) {
   // edges would be taken for its noise.
   std::vector<float> deviations;
   deviations.reserve(values.size() / 2 + 1);
-  for (float value : values)
-    if (std::isfinite(value) && value <= median) deviations.push_back(float(std::fabs(value - estimate.level)));
-  if (!deviations.empty()) {
+  auto spread = [&] {
+    if (deviations.empty()) return 0.0;
     auto middle = deviations.begin() + long(deviations.size() / 2);
     std::nth_element(deviations.begin(), middle, deviations.end());
-    estimate.noise = 1.4826 * double(*middle);
+    return 1.4826 * double(*middle);
+  };
+  for (float value : values)
+    if (std::isfinite(value) && value <= median) deviations.push_back(float(std::fabs(value - estimate.level)));
+  estimate.noise = spread();
+  if (estimate.noise == 0) {
+    // A background clipped at one value (a confocal's zeros) hides its noise below the clip: the
+    // darker three quarters that are not at the level show it.
+    double upper = computeStatistics(values, {0.75}).quantiles[0];
+    deviations.clear();
+    for (float value : values)
+      if (std::isfinite(value) && value != float(estimate.level) && value <= upper)
+        deviations.push_back(float(std::fabs(value - estimate.level)));
+    estimate.noise = spread();
   }
   return estimate;
 }

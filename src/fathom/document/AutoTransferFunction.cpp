@@ -11,6 +11,7 @@
 #include "fathom/analysis/DisplayDefaults.h"
 #include "fathom/analysis/Smoothing.h"
 #include "fathom/core/Error.h"
+#include "fathom/render/Colormap.h"
 #include "fathom/render/RenderSettings.h"
 
 namespace fathom {
@@ -191,6 +192,75 @@ std::string describeAutoTransferFunction(const AutoTransferFunction& transferFun
     description += text;
   }
   return description;
+}
+
+namespace {
+
+// The channel's hue (the full color of its default colormap), lighter for outer layers.
+nlohmann::json tinted(nlohmann::json coloring, int channel, int channelCount) {
+  Rgb hue = Colormap::named(defaultChannelColormap(channel, channelCount)).at(1.0);
+  auto& layers = coloring["layers"];
+  for (size_t index = 0; index < layers.size(); ++index) {
+    double lightness = layers.size() == 1 ? 1.0 : 0.55 + 0.45 * double(index) / double(layers.size() - 1);
+    layers[index]["color"] = {hue.r * lightness, hue.g * lightness, hue.b * lightness};
+  }
+  return coloring;
+}
+
+}  // namespace
+
+nlohmann::json autoTransferFunctionDocument(const Volume& volume, int channel, const IsovalueOptions& options,
+                                            const std::vector<int>& ranks, const std::string& description) {
+  std::vector<int> channels;
+  if (channel >= 0) channels.push_back(channel);
+  else
+    for (int index = 0; index < volume.channelCount(); ++index) channels.push_back(index);
+  nlohmann::json perChannel = nlohmann::json::array();
+  std::string said = description;
+  nlohmann::json single;
+  for (int index : channels) {
+    if (index < 0 || index >= volume.channelCount())
+      throw ParameterError::at("/channel", "channel " + std::to_string(index) + " does not exist (the volume has " +
+                                               std::to_string(volume.channelCount()) + ")");
+    AutoTransferFunction tf = autoTransferFunction(volume, index, options, ranks);
+    nlohmann::json document = toDocument(tf, "");
+    said += (channels.size() > 1 ? "; channel " + std::to_string(index) + ": " : ": ") + describeAutoTransferFunction(tf);
+    if (volume.channelCount() == 1 || channels.size() == 1) {
+      single = document;
+      continue;
+    }
+    nlohmann::json entry{{"channel", index}, {"steps", document["steps"]}};
+    if (document.contains("coloring")) entry["coloring"] = tinted(document["coloring"], index, volume.channelCount());
+    perChannel.push_back(entry);
+    if (single.is_null()) single = document;  // its render section
+  }
+  nlohmann::json result{{"fathom", 1}, {"description", said}};
+  if (!perChannel.empty()) {
+    result["steps"] = nlohmann::json::array();
+    result["channels"] = perChannel;
+    if (single.contains("render")) result["render"] = single["render"];
+  } else {
+    for (auto& [key, value] : single.items())
+      if (key != "description") result[key] = value;
+    // One channel of a hyperstack: the others are switched off, so the document shows what it analysed.
+    if (volume.channelCount() > 1) {
+      nlohmann::json steps = result["steps"], coloring = result.value("coloring", nlohmann::json());
+      result["steps"] = nlohmann::json::array();
+      result.erase("coloring");
+      result["channels"] = nlohmann::json::array();
+      for (int index = 0; index < volume.channelCount(); ++index) {
+        nlohmann::json entry{{"channel", index}};
+        if (index == channels.front()) {
+          entry["steps"] = steps;
+          if (!coloring.is_null()) entry["coloring"] = tinted(coloring, index, volume.channelCount());
+        } else {
+          entry["enabled"] = false;
+        }
+        result["channels"].push_back(entry);
+      }
+    }
+  }
+  return result;
 }
 
 }  // namespace fathom

@@ -42,6 +42,13 @@ AutoTransferFunction autoTransferFunction(const Volume& volume, int channel, con
 // "boundary iso-values 20 [12, 31] ...": what a document made from it says of itself.
 std::string describeAutoTransferFunction(const AutoTransferFunction& transferFunction);
 
+// The document `fathom autotf` writes and the explorer's Auto TF applies, for every channel of
+// `volume` (or only `channel` when it is not -1). A single channel gives the one-channel document of toDocument; a
+// hyperstack gives one entry per channel in `channels`, its layers in shades of the channel's own
+// color (Fiji's channel colors). `description` starts the document's description.
+nlohmann::json autoTransferFunctionDocument(const Volume& volume, int channel, const IsovalueOptions& options,
+                                            const std::vector<int>& ranks, const std::string& description);
+
 // The transfer-function document: {"fathom": 1, "description", "steps": [intensity_map],
 // "coloring", "render"}.
 nlohmann::json toDocument(const AutoTransferFunction& transferFunction, const std::string& description);

@@ -203,11 +203,10 @@ ScaleIsovalues Exploration::boundaries(int channel, double sigma) {
 }
 
 nlohmann::json Exploration::autoTransferFunction(int channel, double sigma, const std::vector<int>& ranks) {
-  checkChannel(channel);
+  if (channel != -1) checkChannel(channel);
   IsovalueOptions options;
   options.sigma = sigma;
-  AutoTransferFunction transferFunction = fathom::autoTransferFunction(*volume_, channel, options, ranks);
-  return toDocument(transferFunction, "automatic, from " + file_ + ": " + describeAutoTransferFunction(transferFunction));
+  return autoTransferFunctionDocument(*volume_, channel, options, ranks, "automatic, from " + file_);
 }
 
 Image Exploration::slice(int axis, std::optional<int64_t> index, int channel, bool processed) {

@@ -76,7 +76,8 @@ class Exploration {
   Histogram histogram(int channel, bool processed, int bins);
   // The boundary histogram of the paper's Fig. 3 and its peaks (cached per channel and sigma).
   ScaleIsovalues boundaries(int channel, double sigma);
-  // An automatic transfer function document (as `fathom autotf`), not applied.
+  // An automatic transfer function document (as `fathom autotf`), not applied; `channel` -1: every
+  // channel, each with its own layers.
   nlohmann::json autoTransferFunction(int channel, double sigma, const std::vector<int>& ranks);
   // An orthogonal slice of the source or the processed channel through the document's coloring;
   // `index` absent: the middle one.

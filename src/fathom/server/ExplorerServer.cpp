@@ -408,7 +408,7 @@ void ExplorerServer::State::routes() {
   http.Post("/api/autotf", guarded([this](const Request& request, Response& response) {
     json body = requireObject(parseBody(request));
     auto exploration = current();
-    int channel = int(integerField(body, "channel", 0, 0, 1 << 20));
+    int channel = int(integerField(body, "channel", -1, -1, 1 << 20));
     double sigma = 1;
     if (auto found = body.find("sigma"); found != body.end() && !found->is_null()) {
       if (!found->is_number() || !(found->get<double>() >= 0 && found->get<double>() <= 64))
