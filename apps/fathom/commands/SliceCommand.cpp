@@ -46,7 +46,10 @@ int runSlice(const SliceArgs& args) {
   RenderScene scene = makeRenderScene(volume, tf, options,
                                       [&](int, ColoringSettings& coloring) { args.coloringFlags->apply(coloring); });
   RenderChannel& channel = scene.channels[size_t(args.channel)];
-  ColoringSettings coloring = channel.coloring;
+  // A slice shows values, not bodies: the colormap of a projection (ChannelDisplays::resolve).
+  ColoringSettings coloring = tf.coloringFor(args.channel, volume->channelCount());
+  args.coloringFlags->apply(coloring);
+  coloring = scene.displays->resolve(coloring, args.channel, "slice");
   std::array<double, 2> range = *coloring.range;
   Field& field = *channel.field;
   Image image = renderSlice(field, coloring, range, axis, index);

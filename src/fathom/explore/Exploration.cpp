@@ -214,14 +214,13 @@ Image Exploration::slice(int axis, std::optional<int64_t> index, int channel, bo
   if (axis < 0 || axis > 2) throw ParameterError::at("/axis", "must be x, y or z");
   std::shared_ptr<Field> field;
   ColoringSettings coloring;
-  std::string mode;
   {
     std::lock_guard lock(mutex_);
     field = processed ? session_->field(channel) : original_->field(channel);
     coloring = document_.coloringFor(channel, volume_->channelCount());
-    mode = document_.renderSettings().mode;
   }
-  coloring = displays_->resolve(coloring, channel, mode);
+  // A slice shows values, not bodies: the colormap of a projection (ChannelDisplays::resolve).
+  coloring = displays_->resolve(coloring, channel, "slice");
   std::array<double, 2> range = *coloring.range;
   if (!(range[0] < range[1])) range[1] = range[0] + 1;
   int64_t at = index ? *index : volume_->dims()[axis] / 2;

@@ -30,7 +30,8 @@ ColoringSettings ChannelDisplays::resolve(ColoringSettings coloring, int channel
   if (!ownRange) {
     coloring.range = defaults.range;
     if (composites && defaultRamp && opaque > defaults.range[0]) (*coloring.range)[1] = opaque;
-    if (!composites && defaults.projectionTop > defaults.range[0]) (*coloring.range)[1] = defaults.projectionTop;
+    const bool projects = !composites && mode != "slice";
+    if (projects && defaults.projectionTop > defaults.range[0]) (*coloring.range)[1] = defaults.projectionTop;
   }
   // A range of one's own keeps the documented ramp over it; the default range brings the ramp
   // that leaves the background out.

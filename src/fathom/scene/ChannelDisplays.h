@@ -24,8 +24,8 @@ class ChannelDisplays {
   // `coloring` of `channel`, rendered in `mode`, with what it leaves open filled in. In the modes
   // that composite (dvr, iso, boundary) the colormap's top is where the default opacity is full,
   // so a body shows the colors of its own values rather than the dark end of the map; in the
-  // projections (mip, average, ...) it is the 99.99th percentile, so the brightest objects do
-  // not saturate.
+  // projections (mip, average, ...) it is the 99.99th percentile, so the brightest objects do not
+  // saturate; for `mode` "slice" the 99.9th, as in the range rule.
   ColoringSettings resolve(ColoringSettings coloring, int channel, const std::string& mode = "dvr");
 
  private:
