@@ -525,6 +525,8 @@ async function openFiles() {
       loadResolvedColoring();
       viewport.requestRender();
       saveUrl();
+      if (state.volume.document_kept === false)
+        showError(new Error('the document did not fit this volume (a channel it lacks) and was replaced by an empty one'), 'open');
     } catch (e) { showError(e, 'open'); } finally { progress(null); }
   });
 }

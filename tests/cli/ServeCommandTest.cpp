@@ -8,6 +8,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <fstream>
 #include <regex>
 #include <thread>
 
@@ -90,6 +91,11 @@ TEST(ServeCommand, RefusesBadStarts) {
   EXPECT_NE(err.find("/nonexistent/volume.nrrd"), std::string::npos) << err;
   EXPECT_EQ(test::runFathom("serve " + kSample + " --root /nonexistent/folder --no-browser --port 0", nullptr, &err), 2);
   EXPECT_NE(err.find("/nonexistent/folder"), std::string::npos) << err;
+  // A document that does not fit the volume is the user's mistake, said, not silently dropped.
+  auto folder = test::temporaryDirectory("serve-tf");
+  std::ofstream(folder / "tf.json") << R"({"fathom": 1, "channels": [{"channel": 2}]})";
+  EXPECT_EQ(test::runFathom("serve " + kSample + " --tf " + (folder / "tf.json").string() + " --no-browser --port 0", nullptr, &err), 2);
+  EXPECT_NE(err.find("/channels/0/channel"), std::string::npos) << err;
 }
 
 }  // namespace

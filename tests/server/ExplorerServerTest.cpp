@@ -335,6 +335,7 @@ TEST_F(ExplorerServerTest, OpensOnlyFilesUnderTheRoots) {
   EXPECT_EQ(post("/api/open", {{"path", "missing.nrrd"}})->status, 404);
   auto opened = post("/api/open", {{"path", "sub/other.nrrd"}});
   ASSERT_EQ(opened->status, 200) << opened->body;
+  EXPECT_TRUE(json::parse(opened->body)["document_kept"].get<bool>());
   EXPECT_NE(json::parse(opened->body)["file"].get<std::string>().find("other.nrrd"), std::string::npos);
   // Not a volume: a clear message, not a crash.
   std::ofstream(root / "junk.nrrd") << "not a header";

@@ -197,7 +197,10 @@ struct ExplorerServer::State {
     return exploration;
   }
 
-  void open(const std::filesystem::path& path) {
+  // Opens `path` with the current document (the first time: --tf's). Returns false when the
+  // document did not fit the new volume (a channel it lacks) and an empty one replaced it; with
+  // `strict` (the server's first volume, where the document is the user's --tf) that is an error.
+  bool open(const std::filesystem::path& path, bool strict = false) {
     events.publish("progress", {{"task", "open " + path.filename().string()}, {"fraction", 0}});
     auto volume = std::make_shared<const Volume>(readVolume(path));
     SessionOptions session;
@@ -209,11 +212,13 @@ struct ExplorerServer::State {
       else if (options.document) document = *options.document;
     }
     std::shared_ptr<Exploration> opened;
+    bool kept = true;
     try {
       opened = std::make_shared<Exploration>(volume, path.string(), document, session);
-    } catch (const ParameterError&) {
-      // The document does not fit this volume (a channel it lacks): start from an empty one.
+    } catch (const ParameterError& error) {
+      if (strict) throw error.prefixed("--tf does not fit " + path.string());
       opened = std::make_shared<Exploration>(volume, path.string(), TransferFunction{}, session);
+      kept = false;
     }
     {
       std::lock_guard lock(explorationMutex);
@@ -221,6 +226,7 @@ struct ExplorerServer::State {
     }
     events.publish("progress", {{"task", "open " + path.filename().string()}, {"fraction", 1}});
     events.publish("volume", {{"file", path.string()}});
+    return kept;
   }
 
   // The token for a render of `client`; earlier renders of the same client are cancelled.
@@ -318,8 +324,10 @@ void ExplorerServer::State::routes() {
   http.Post("/api/open", guarded([this](const Request& request, Response& response) {
     json body = requireObject(parseBody(request));
     std::filesystem::path path = roots.readable(textField(body, "path", ""));
-    open(path);
-    sendJson(response, 200, current()->summary());
+    bool kept = open(path);
+    json answer = current()->summary();
+    answer["document_kept"] = kept;
+    sendJson(response, 200, answer);
   }));
   http.Get("/api/schema", guarded([](const Request&, Response& response) {
     json catalog = operationsCatalog();
@@ -491,7 +499,7 @@ void ExplorerServer::State::routes() {
 
 ExplorerServer::ExplorerServer(ServerOptions options) : state_(std::make_unique<State>(std::move(options))) {
   State& state = *state_;
-  if (!state.roots.files().empty()) state.open(state.roots.files().front());
+  if (!state.roots.files().empty()) state.open(state.roots.files().front(), /*strict=*/true);
   state.http.set_payload_max_length(state.options.maxBodyBytes);
   state.http.set_socket_options([&state](socket_t socket) {
     int yes = 1;
