@@ -39,9 +39,10 @@ TEST(NonFiniteValues, EveryModeRendersWithoutCrashing) {
       VolumeRenderer renderer({{test::denseField(volume), coloring, std::nullopt}});
       Image image = renderer.render(settings);
       ASSERT_EQ(image.width, 32) << info.name;
-      if (everywhere)  // nothing but NaN: the black background, in every mode
+      if (everywhere) {  // nothing but NaN: the black background, in every mode
         for (size_t index = 0; index < image.rgba.size(); index += 4)
           ASSERT_EQ(image.rgba[index] + image.rgba[index + 1] + image.rgba[index + 2], 0) << info.name << " pixel " << index / 4;
+      }
     }
   }
 }

@@ -139,8 +139,9 @@ void checkAgreement(const SettingTable<T>& table, int& compared) {
             EXPECT_EQ(documentRefusal.has_value(), flagRefusal.has_value())
                 << "--" << spec.flag << " " << probe.text << " vs " << probe.value.dump() << ": document "
                 << documentRefusal.value_or("accepts") << "; command line " << flagRefusal.value_or("accepts");
-            if (!documentRefusal && !flagRefusal)
+            if (!documentRefusal && !flagRefusal) {
               EXPECT_TRUE(fromDocument == fromFlag) << "--" << spec.flag << " " << probe.text << " gives another value";
+            }
             ++compared;
           }
         }
