@@ -499,7 +499,7 @@ function connectEvents() {
 
 // ---- start -------------------------------------------------------------------------------------
 
-async function openFiles() {
+async function listFiles() {
   const select = $('file-select');
   try {
     const files = await api.get('/api/files');
@@ -510,6 +510,13 @@ async function openFiles() {
     select.hidden = true;
     if (e.status !== 404) showError(e, 'files');
   }
+}
+
+async function openFiles() {
+  const select = $('file-select');
+  await listFiles();
+  // Files added under a root since the page loaded appear when the list is next focused.
+  select.addEventListener('focus', () => listFiles());
   select.addEventListener('change', async () => {
     try {
       progress(undefined, `opening ${select.value}…`);

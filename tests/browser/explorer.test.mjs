@@ -655,6 +655,40 @@ try {
     frame = await waitFull(page, frame, 'the image after undoing autotf');
   });
 
+  await test('a two-channel volume opened from the root: each channel has its toggle and colormap', async () => {
+    // Channel 0 a ball, channel 1 a bar along y, on a dark background; NRRD with the channels first.
+    const n = 24;
+    const header = `NRRD0004\ntype: uint8\ndimension: 4\nsizes: 2 ${n} ${n} ${n}\nkinds: vector domain domain domain\nencoding: raw\n\n`;
+    const data = Buffer.alloc(2 * n * n * n);
+    for (let z = 0; z < n; z++)
+      for (let y = 0; y < n; y++)
+        for (let x = 0; x < n; x++) {
+          const i = 2 * ((z * n + y) * n + x);
+          data[i] = Math.hypot(x - 12, y - 12, z - 12) < 7 ? 200 : 10;
+          data[i + 1] = Math.abs(x - 12) < 3 && Math.abs(z - 12) < 3 ? 180 : 10;
+        }
+    fs.writeFileSync(path.join(tmp, 'two-channels.nrrd'), Buffer.concat([Buffer.from(header), data]));
+    await page.focus('[data-testid="file-select"]');
+    await page.waitForSelector('[data-testid="file-select"] option:text("two-channels.nrrd")', { state: 'attached', timeout: 10000 });
+    const before = await frameNumber(page);
+    await page.selectOption('[data-testid="file-select"]', { label: 'two-channels.nrrd' });
+    await page.waitForSelector('[data-testid="channel-1-enabled"]', { timeout: 20000 });
+    const volume2 = await apiGet('/api/volume');
+    assert.equal(volume2.channels, 2, 'the opened volume\'s channels');
+    frame = await waitFull(page, before, 'the two-channel image');
+    const both = await viewportPixels(page);
+    await page.uncheck('[data-testid="channel-1-enabled"]');
+    let doc = await waitDoc((d) => Array.isArray(d.channels) && d.channels.some((c) => c.channel === 1 && c.enabled === false), 'channel 1 off');
+    frame = await waitFull(page, frame, 'the image without channel 1');
+    const one = await viewportPixels(page);
+    assert.ok(thumbDiff(both, one) > 1, 'switching channel 1 off did not change the image');
+    await page.selectOption('[data-testid="channel-0-colormap"]', 'magma');
+    doc = await waitDoc((d) => (d.channels || []).some((c) => c.channel === 0 && c.coloring && c.coloring.colormap === 'magma'), 'channel 0 in magma');
+    frame = await waitFull(page, frame, 'the image with channel 0 in magma');
+    await page.click('[data-testid="undo"]');
+    await waitDoc((d) => !(d.channels || []).some((c) => c.channel === 0 && c.coloring), 'undo of the colormap');
+  });
+
   await test('no uncaught errors in the page', async () => {
     assert.deepEqual(pageErrors, [], 'page errors');
   });
