@@ -4,6 +4,7 @@
 #include <string>
 
 #include "commands/Commands.h"
+#include "commands/Interrupts.h"
 #include "commands/CommandLine.h"
 #include "fathom/core/Error.h"
 #include "fathom/core/Parallel.h"
@@ -51,6 +52,8 @@ int main(int argc, char** argv) {
     return 2;
   }
 
+  // Before any worker thread exists, so that every thread inherits the blocked signals.
+  app::startInterruptHandling();
   ThreadLimit limit(threads);
   try {
     return action ? action() : 2;

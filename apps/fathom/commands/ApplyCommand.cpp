@@ -11,6 +11,7 @@
 
 #include "commands/CommandLine.h"
 #include "commands/Commands.h"
+#include "commands/Interrupts.h"
 #include "fathom/core/Error.h"
 #include "fathom/io/OutputFile.h"
 #include "fathom/document/TransferFunction.h"
@@ -64,6 +65,7 @@ int runApply(const ApplyArgs& args) {
   if (args.transferFunction.empty() && args.steps.empty())
     throw ParameterError("apply: give the chain with --step NAME[:key=value,...] (repeatable) or --tf FILE.json");
   checkWritable(args.output, args.force);
+  removePartialFilesOnInterrupt(args.output);
   checkNotInput(args.output, args.input.path);
 
   auto volume = std::make_shared<const Volume>(args.input.read());

@@ -9,6 +9,7 @@
 
 #include "commands/CommandLine.h"
 #include "commands/Commands.h"
+#include "commands/Interrupts.h"
 #include "fathom/document/AutoTransferFunction.h"
 #include "fathom/core/Error.h"
 #include "fathom/io/OutputFile.h"
@@ -27,6 +28,7 @@ struct AutotfArgs {
 
 int runAutotf(const AutotfArgs& args) {
   checkWritable(args.output, args.force);
+  removePartialFilesOnInterrupt(args.output);
   Volume volume = args.input.read();
   IsovalueOptions options;
   options.sigma = args.sigma;

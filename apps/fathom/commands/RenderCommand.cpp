@@ -10,6 +10,7 @@
 
 #include "commands/CommandLine.h"
 #include "commands/Commands.h"
+#include "commands/Interrupts.h"
 #include "commands/SettingFlags.h"
 #include "fathom/core/Error.h"
 #include "fathom/core/Parallel.h"
@@ -62,6 +63,7 @@ int runRender(const RenderArgs& args) {
   // half-way at an existing frame and leaves the frames before it.
   if (args.turntable == 0) checkWritable(output, args.force);
   for (int frame = 0; frame < args.turntable; ++frame) checkWritable(framePath(output, frame), args.force);
+  removePartialFilesOnInterrupt(output);
   auto volume = std::make_shared<const Volume>(args.input.read());
   double readSeconds = secondsSince(start);
 

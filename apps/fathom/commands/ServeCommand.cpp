@@ -1,7 +1,6 @@
 // fathom serve [FILE...] [--root DIR]...: the explorer, a page in the browser over a local server
 // (docs/api.md). Prints the one link to open (it carries the token), opens a browser where there
 // is a desktop, and stops cleanly on Ctrl-C.
-#include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
 
@@ -11,6 +10,7 @@
 
 #include "commands/CommandLine.h"
 #include "commands/Commands.h"
+#include "commands/Interrupts.h"
 #include "fathom/server/ExplorerServer.h"
 
 extern char** environ;
@@ -38,14 +38,6 @@ void openBrowser(const std::string& url) {
 }
 
 int runServe(const ServeArgs& args) {
-  // Ctrl-C and SIGTERM are taken by one thread with sigwait, not a handler: stopping the server is
-  // not async-signal-safe. Blocked before any other thread starts, so every thread inherits it.
-  sigset_t stopSignals;
-  sigemptyset(&stopSignals);
-  sigaddset(&stopSignals, SIGINT);
-  sigaddset(&stopSignals, SIGTERM);
-  pthread_sigmask(SIG_BLOCK, &stopSignals, nullptr);
-
   ServerOptions options;
   options.port = args.port;
   for (const auto& file : args.files) options.files.emplace_back(file);
@@ -59,16 +51,14 @@ int runServe(const ServeArgs& args) {
   std::fflush(stdout);
   if (!args.noBrowser) openBrowser(server.url());
 
-  std::thread waiter([&] {
-    int received = 0;
-    sigwait(&stopSignals, &received);
+  // Ctrl-C stops the server (Interrupts.h: taken by a thread with sigwait, not a handler, since
+  // stopping the server is not async-signal-safe).
+  onInterrupt([&server] {
     std::fprintf(stderr, "fathom serve: stopping\n");
     server.stop();
   });
   server.run();
-  // run() also returns when the server fails; wake the waiter so it can be joined.
-  pthread_kill(waiter.native_handle(), SIGTERM);
-  waiter.join();
+  onInterrupt(nullptr);
   return 0;
 }
 

@@ -4,6 +4,7 @@
 
 #include "commands/CommandLine.h"
 #include "commands/Commands.h"
+#include "commands/Interrupts.h"
 #include "commands/SettingFlags.h"
 #include "fathom/core/Error.h"
 #include "fathom/render/Colormap.h"
@@ -34,6 +35,7 @@ int runSlice(const SliceArgs& args) {
   for (const auto& text : args.steps) tf.steps.push_back(parseStepArgument(text));
   checkImageExtension(args.output);
   checkWritable(args.output, args.force);
+  removePartialFilesOnInterrupt(args.output);
   auto volume = std::make_shared<const Volume>(args.input.read());
   if (args.channel < 0 || args.channel >= volume->channelCount())
     throw ParameterError("--channel " + std::to_string(args.channel) + ": " + args.input.path + " has " +
