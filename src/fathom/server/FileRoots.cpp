@@ -69,7 +69,7 @@ fs::path FileRoots::readable(const std::string& text) const {
 
 fs::path FileRoots::writable(const std::string& text, const std::string& extension) const {
   fs::path path = resolve(text);
-  if (path.filename().empty() || path.filename() == "." ) throw ParameterError::at("/path", text + ": names no file");
+  if (path.filename().empty() || path.filename() == ".") throw ParameterError::at("/path", text + ": names no file");
   std::string name = path.filename().string();
   if (name.size() <= extension.size() || name.substr(name.size() - extension.size()) != extension)
     throw ParameterError::at("/path", text + ": the name must end in " + extension);
