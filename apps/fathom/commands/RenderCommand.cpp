@@ -101,13 +101,7 @@ int runRender(const RenderArgs& args) {
     if (args.turntable > 0) frameSettings.view.azimuth = settings.view.azimuth + 360.0 * frame / frames;
     RenderStats stats;
     Image image = renderer.renderSamples(frameSettings, args.samples, &stats);
-    total.prepareSeconds += stats.prepareSeconds;
-    total.traceSeconds += stats.traceSeconds;
-    total.rays += stats.rays;
-    total.samples += stats.samples;
-    total.skippedSamples += stats.skippedSamples;
-    total.touchedVoxels = std::max(total.touchedVoxels, stats.touchedVoxels);
-    total.totalVoxels = stats.totalVoxels;
+    total.accumulate(stats);
     if (args.scaleBar)
       drawScaleBar(image, centerPixelSize(frameSettings, volume->grid()),
                    volume->grid().unit, frameSettings.view.perspective);

@@ -108,13 +108,7 @@ Image VolumeRenderer::renderSamples(const RenderSettings& settings, int samples,
     image = render(settings, &frameStats, cancel, uint32_t(sample));
     if (sum.empty()) sum.assign(image.rgba.size(), 0.f);
     for (size_t index = 0; index < sum.size(); ++index) sum[index] += image.rgba[index];
-    total.prepareSeconds += frameStats.prepareSeconds;
-    total.traceSeconds += frameStats.traceSeconds;
-    total.rays += frameStats.rays;
-    total.samples += frameStats.samples;
-    total.skippedSamples += frameStats.skippedSamples;
-    total.touchedVoxels = std::max(total.touchedVoxels, frameStats.touchedVoxels);
-    total.totalVoxels = frameStats.totalVoxels;
+    total.accumulate(frameStats);
   }
   for (size_t index = 0; index < sum.size(); ++index) image.rgba[index] = uint8_t(std::lround(sum[index] / float(samples)));
   if (stats) *stats = total;

@@ -8,6 +8,7 @@
 // Modes: dvr (front-to-back compositing, early termination at opacity 0.99), mip, minip, average,
 // attenuated_mip, iso (first crossing of any iso-value, refined, shaded), boundary (opacity from
 // the processed field's gradient magnitude, optionally only above a threshold).
+#include <algorithm>
 #include <array>
 #include <memory>
 #include <optional>
@@ -40,6 +41,17 @@ struct RenderStats {
   int64_t touchedVoxels = 0;  // voxels of the bricks the rays read
   int64_t totalVoxels = 0;
   double touchedFraction() const { return totalVoxels ? double(touchedVoxels) / double(totalVoxels) : 0; }
+  // Adds another frame of the same view or turntable: times and counts add up, the touched voxels
+  // are the most any frame read (the bricks stay the same).
+  void accumulate(const RenderStats& frame) {
+    prepareSeconds += frame.prepareSeconds;
+    traceSeconds += frame.traceSeconds;
+    rays += frame.rays;
+    samples += frame.samples;
+    skippedSamples += frame.skippedSamples;
+    touchedVoxels = std::max(touchedVoxels, frame.touchedVoxels);
+    totalVoxels = frame.totalVoxels;
+  }
 };
 
 class VolumeRenderer {
