@@ -211,7 +211,7 @@ TEST_F(ExplorerServerTest, RendersTheRequestedImage) {
   for (size_t index = 0; index < one.rgba.size(); ++index) difference += std::abs(int(one.rgba[index]) - int(four.rgba[index]));
   EXPECT_LT(difference / double(one.rgba.size()), 4.0);
 
-  for (json bad : {json{{"samples", 0}}, json{{"samples", 17}}, json{{"width", 0}}, json{{"width", 9000}}, json{{"height", 1.5}}, json{{"quality", "best"}},
+  for (json bad : {json{{"samples", 0}}, json{{"samples", 17}}, json{{"width", 1e300}}, json{{"width", -1e300}}, json{{"width", 0}}, json{{"width", 9000}}, json{{"height", 1.5}}, json{{"quality", "best"}},
                    json{{"format", "bmp"}}, json{{"view", {{"elevation", 91}}}}, json{{"view", {{"zoom", "near"}}}}}) {
     auto refused = post("/api/render", bad);
     EXPECT_EQ(refused->status, 400) << bad.dump() << " " << refused->body;

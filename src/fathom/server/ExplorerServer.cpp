@@ -116,9 +116,10 @@ const json& requireObject(const json& body) {
 int64_t integerField(const json& body, const std::string& key, int64_t fallback, int64_t low, int64_t high) {
   auto found = body.find(key);
   if (found == body.end() || found->is_null()) return fallback;
-  if (!found->is_number_integer() && !(found->is_number_float() && found->get<double>() == double(int64_t(found->get<double>()))))
-    throw ParameterError::at("/" + key, "must be a whole number");
+  if (!found->is_number()) throw ParameterError::at("/" + key, "must be a whole number");
+  // Compared as a double before any conversion: casting 1e300 to an integer is undefined.
   double value = found->get<double>();
+  if (!std::isfinite(value) || value != std::floor(value)) throw ParameterError::at("/" + key, "must be a whole number");
   if (value < double(low) || value > double(high))
     throw ParameterError::at("/" + key, formatRange(value, low, high));
   return int64_t(value);
