@@ -1,5 +1,7 @@
 #include "fathom/analysis/DisplayDefaults.h"
 
+#include <nlohmann/json.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -28,11 +30,16 @@ RangeRule rangeRuleFromName(const std::string& name) {
   throw ParameterError("range rule '" + name + "' is not one of auto, file, minmax");
 }
 
-BackgroundEstimate estimateBackground(std::span<const float> values) {
-  Statistics stats = computeStatistics(values, {0.001, 0.5});
+namespace {
+
+// One pass of statistics serves the background and the range: the quantiles both read.
+enum Quantile { kP0_1, kP50, kP75, kP99_9, kP99_99 };
+const std::vector<double> kQuantileLevels{0.001, 0.5, 0.75, 0.999, 0.9999};
+
+BackgroundEstimate backgroundOf(std::span<const float> values, const Statistics& stats) {
   BackgroundEstimate estimate;
   if (stats.count == 0) return estimate;
-  double low = stats.quantiles[0], median = stats.quantiles[1];
+  double low = stats.quantiles[kP0_1], median = stats.quantiles[kP50];
   if (!(median > low)) {
     // More than half the voxels share one value (a clipped or padded background): that is it.
     estimate.level = median;
@@ -69,7 +76,7 @@ BackgroundEstimate estimateBackground(std::span<const float> values) {
   if (estimate.noise == 0) {
     // A background clipped at one value (a confocal's zeros) hides its noise below the clip: the
     // darker three quarters that are not at the level show it.
-    double upper = computeStatistics(values, {0.75}).quantiles[0];
+    double upper = stats.quantiles[kP75];
     deviations.clear();
     for (float value : values)
       if (std::isfinite(value) && value != float(estimate.level) && value <= upper)
@@ -79,13 +86,27 @@ BackgroundEstimate estimateBackground(std::span<const float> values) {
   return estimate;
 }
 
+}  // namespace
+
+nlohmann::json toJson(const DisplayDefaults& defaults) {
+  return {{"background", defaults.background.level},
+          {"noise", defaults.background.noise},
+          {"range", defaults.range},
+          {"opacity_start", defaults.opacityStart},
+          {"rule", defaults.rule}};
+}
+
+BackgroundEstimate estimateBackground(std::span<const float> values) {
+  return backgroundOf(values, computeStatistics(values, kQuantileLevels));
+}
+
 DisplayDefaults displayDefaults(std::span<const float> values, RangeRule rule,
                                 std::optional<std::array<double, 2>> fileRange) {
   DisplayDefaults defaults;
-  Statistics stats = computeStatistics(values, {0.999, 0.9999});
+  Statistics stats = computeStatistics(values, kQuantileLevels);
   double minimum = stats.count ? stats.min : 0, maximum = stats.count ? stats.max : 1;
   if (!(maximum > minimum)) maximum = minimum + 1;
-  defaults.background = estimateBackground(values);
+  defaults.background = backgroundOf(values, stats);
   const BackgroundEstimate& background = defaults.background;
   // Above the background by three noise deviations, a voxel is an object's with 99.9% confidence.
   double threshold = std::clamp(background.level + 3 * background.noise, minimum, maximum);
@@ -104,8 +125,8 @@ DisplayDefaults displayDefaults(std::span<const float> values, RangeRule rule,
     defaults.rule = describe("the file's display range %g .. %g", (*fileRange)[0], (*fileRange)[1]);
     return defaults;
   }
-  double high = stats.count ? stats.quantiles[0] : maximum;
-  defaults.projectionTop = std::max(high, stats.count ? stats.quantiles[1] : maximum);
+  double high = stats.count ? stats.quantiles[kP99_9] : maximum;
+  defaults.projectionTop = std::max(high, stats.count ? stats.quantiles[kP99_99] : maximum);
   // Objects rarer than one voxel in a thousand put the 99.9th percentile in the noise: the top
   // then goes at least well above it.
   high = std::min(maximum, std::max(high, background.level + 8 * background.noise));

@@ -6,6 +6,8 @@
 // fog. So by default the range runs from the background level to a high quantile, and the
 // opacity stays zero up to the background plus three times its noise (docs/rendering.md,
 // "Defaults").
+#include <nlohmann/json_fwd.hpp>
+
 #include <array>
 #include <optional>
 #include <span>
@@ -42,5 +44,8 @@ struct DisplayDefaults {
 // `fileRange`: the display range the file was saved with (displayRangeOf), if any.
 DisplayDefaults displayDefaults(std::span<const float> values, RangeRule rule,
                                 std::optional<std::array<double, 2>> fileRange = std::nullopt);
+
+// {"background", "noise", "range", "opacity_start", "rule"}: what `info --json` and the explorer say.
+nlohmann::json toJson(const DisplayDefaults& defaults);
 
 }  // namespace fathom

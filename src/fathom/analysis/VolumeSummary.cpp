@@ -1,6 +1,5 @@
 #include "fathom/analysis/VolumeSummary.h"
 
-#include "fathom/analysis/DisplayDefaults.h"
 #include "fathom/volume/DisplayRange.h"
 
 #include <cstdio>
@@ -29,6 +28,14 @@ Statistics volumeStatistics(const Volume& volume) {
 }
 
 nlohmann::json volumeSummary(const Volume& volume, const std::string& file, const Statistics& all) {
+  std::vector<DisplayDefaults> display;
+  for (int channel = 0; channel < volume.channelCount(); ++channel)
+    display.push_back(displayDefaults(volume.channel(channel), RangeRule::Auto));
+  return volumeSummary(volume, file, all, display);
+}
+
+nlohmann::json volumeSummary(const Volume& volume, const std::string& file, const Statistics& all,
+                             std::span<const DisplayDefaults> display) {
   const Grid& grid = volume.grid();
   nlohmann::json info;
   info["file"] = file;
@@ -51,14 +58,7 @@ nlohmann::json volumeSummary(const Volume& volume, const std::string& file, cons
   // How each channel is shown by default (range_rule auto), so a dark or foggy picture can be
   // explained from `info` alone.
   info["display"] = nlohmann::json::array();
-  for (int channel = 0; channel < volume.channelCount(); ++channel) {
-    DisplayDefaults display = displayDefaults(volume.channel(channel), RangeRule::Auto);
-    info["display"].push_back({{"background", display.background.level},
-                               {"noise", display.background.noise},
-                               {"range", display.range},
-                               {"opacity_start", display.opacityStart},
-                               {"rule", display.rule}});
-  }
+  for (const DisplayDefaults& channel : display) info["display"].push_back(toJson(channel));
   if (auto range = displayRangeOf(volume)) info["file_display_range"] = *range;
   info["memory_bytes"] = volume.memoryBytes();
   info["stored_bytes"] = volume.storedBytes();

@@ -4,8 +4,10 @@
 // explorer serves it (/api/volume), so the two never describe a volume differently.
 #include <nlohmann/json.hpp>
 
+#include <span>
 #include <string>
 
+#include "fathom/analysis/DisplayDefaults.h"
 #include "fathom/volume/Statistics.h"
 #include "fathom/volume/Volume.h"
 
@@ -17,7 +19,11 @@ nlohmann::json toJson(const Statistics& statistics);
 Statistics volumeStatistics(const Volume& volume);
 
 // `file` is the name shown for the volume (the path it was read from); `all` is
-// volumeStatistics(volume), for callers that print it too.
+// volumeStatistics(volume), for callers that print it too; `display` each channel's default look
+// under range_rule auto (displayDefaults), for callers that keep them.
+nlohmann::json volumeSummary(const Volume& volume, const std::string& file, const Statistics& all,
+                             std::span<const DisplayDefaults> display);
+// The same, computing the statistics and defaults.
 nlohmann::json volumeSummary(const Volume& volume, const std::string& file, const Statistics& all);
 inline nlohmann::json volumeSummary(const Volume& volume, const std::string& file) {
   return volumeSummary(volume, file, volumeStatistics(volume));

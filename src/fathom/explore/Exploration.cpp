@@ -58,7 +58,10 @@ Exploration::Exploration(std::shared_ptr<const Volume> volume, std::string file,
   original_ = std::make_unique<Session>(volume_, Chain{}, SessionOptions{.mode = options.mode, .previewVoxels = 0});
   displays_ = std::make_shared<ChannelDisplays>(volume_);
   document_ = std::move(document);
-  summary_ = volumeSummary(*volume_, file_);
+  // The defaults the renders will use, computed once: the summary states the same ones.
+  std::vector<DisplayDefaults> display;
+  for (int channel = 0; channel < volume_->channelCount(); ++channel) display.push_back(displays_->get(channel, RangeRule::Auto));
+  summary_ = volumeSummary(*volume_, file_, volumeStatistics(*volume_), display);
   summary_["preview_factor"] = session_->previewFactor();
   summary_["default_view"] = viewSettingsTable().write(defaultView(*volume_));
 }
@@ -239,12 +242,7 @@ nlohmann::json Exploration::resolvedColoring(int channel) {
   DisplayDefaults defaults = displays_->get(channel, rangeRuleFromName(coloring.rangeRule));
   return {{"channel", channel},
           {"coloring", coloringSettingsTable().write(displays_->resolve(coloring, channel, mode))},
-          {"display",
-           {{"background", defaults.background.level},
-            {"noise", defaults.background.noise},
-            {"range", defaults.range},
-            {"opacity_start", defaults.opacityStart},
-            {"rule", defaults.rule}}}};
+          {"display", toJson(defaults)}};
 }
 
 nlohmann::json Exploration::stats() const {
