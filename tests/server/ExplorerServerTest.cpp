@@ -8,6 +8,7 @@
 #include <atomic>
 #include <cmath>
 #include <fstream>
+#include <functional>
 #include <thread>
 
 #include "TestData.h"
@@ -60,6 +61,34 @@ class ExplorerServerTest : public ::testing::Test {
   httplib::Result put(const std::string& path, const json& body) {
     return client->Put(path.c_str(), headers, body.dump(), "application/json");
   }
+  struct Answers {
+    int ok = 0, superseded = 0, failed = 0;  // 200; 409 (a newer request won); anything else or no answer
+  };
+  // `clients` threads, each with its own connection, send `each` requests made by `send`; every
+  // failed one is printed.
+  Answers fromClients(int clients, int each, const std::function<httplib::Result(httplib::Client&, int client, int request)>& send) {
+    std::atomic<int> ok{0}, superseded{0}, failed{0};
+    std::vector<std::thread> threads;
+    for (int index = 0; index < clients; ++index)
+      threads.emplace_back([&, index] {
+        httplib::Client own("127.0.0.1", port);
+        own.set_read_timeout(60);
+        for (int request = 0; request < each; ++request) {
+          httplib::Result answer = send(own, index, request);
+          if (answer && answer->status == 200) ++ok;
+          else if (answer && answer->status == 409) ++superseded;
+          else {
+            ++failed;
+            std::fprintf(stderr, "client %d, request %d: %s\n", index, request,
+                         answer ? (std::to_string(answer->status) + " " + answer->body).c_str()
+                                : httplib::to_string(answer.error()).c_str());
+          }
+        }
+      });
+    for (auto& thread : threads) thread.join();
+    return {ok.load(), superseded.load(), failed.load()};
+  }
+
   static Image decodePng(const std::string& bytes) {
     fs::path path = test::temporaryDirectory("decode") / "image.png";
     std::ofstream(path, std::ios::binary) << bytes;
@@ -384,27 +413,14 @@ TEST_F(ExplorerServerTest, ServesThePageAndEventsAndRefusesUnknownPaths) {
 TEST_F(ExplorerServerTest, ManyConcurrentClientsGetNoErrors) {
   // Thousands of requests, dozens at once: every one answered, none refused or dropped.
   constexpr int kClients = 32, kEach = 60;
-  std::atomic<int> failures{0}, answered{0};
-  std::vector<std::thread> clients;
-  for (int index = 0; index < kClients; ++index)
-    clients.emplace_back([&, index] {
-      httplib::Client own("127.0.0.1", port);
-      own.set_read_timeout(60);
-      for (int request = 0; request < kEach; ++request) {
-        httplib::Result answer = request % 10 == 0
-                                     ? own.Post("/api/render", headers, json{{"width", 48}, {"height", 48}, {"quality", "preview"}}.dump(), "application/json")
-                                     : own.Get(request % 2 ? "/api/volume" : "/api/document", headers);
-        if (!answer || answer->status != 200) {
-          ++failures;
-          std::fprintf(stderr, "request %d: %s\n", request, answer ? (std::to_string(answer->status) + " " + answer->body).c_str()
-                                                 : httplib::to_string(answer.error()).c_str());
-        }
-        else ++answered;
-      }
-    });
-  for (auto& client : clients) client.join();
-  EXPECT_EQ(failures.load(), 0);
-  EXPECT_EQ(answered.load(), kClients * kEach);
+  Answers answers = fromClients(kClients, kEach, [&](httplib::Client& own, int, int request) {
+    return request % 10 == 0
+               ? own.Post("/api/render", headers, json{{"width", 48}, {"height", 48}, {"quality", "preview"}}.dump(), "application/json")
+               : own.Get(request % 2 ? "/api/volume" : "/api/document", headers);
+  });
+  EXPECT_EQ(answers.failed, 0);
+  EXPECT_EQ(answers.superseded, 0);
+  EXPECT_EQ(answers.ok, kClients * kEach);
 }
 
 TEST_F(ExplorerServerTest, EditsRendersAndAnalysesAtOnceNeverFail) {
@@ -412,41 +428,23 @@ TEST_F(ExplorerServerTest, EditsRendersAndAnalysesAtOnceNeverFail) {
   // processed field and slices: each request is answered, with 200, or 409 for a render an edit
   // superseded, never an error or a crash.
   constexpr int kClients = 8, kEach = 40;
-  std::atomic<int> failures{0}, superseded{0};
-  std::vector<std::thread> clients;
-  for (int index = 0; index < kClients; ++index)
-    clients.emplace_back([&, index] {
-      httplib::Client own("127.0.0.1", port);
-      own.set_read_timeout(60);
-      for (int request = 0; request < kEach; ++request) {
-        auto send = [&]() -> httplib::Result {
-          switch ((index + request) % 5) {
-            case 0: {
-              json document{{"fathom", 1},
-                            {"steps", {{{"op", "gaussian"}, {"sigma", 0.5 + 0.1 * ((index * kEach + request) % 20)}}}}};
-              return own.Put("/api/document", headers, document.dump(), "application/json");
-            }
-            case 1:
-              return own.Post("/api/render", headers,
-                              json{{"width", 40}, {"height", 40}, {"client", "c" + std::to_string(index)}}.dump(), "application/json");
-            case 2:
-              return own.Post("/api/render", headers, json{{"width", 40}, {"height", 40}, {"quality", "preview"}}.dump(),
-                              "application/json");
-            case 3: return own.Get("/api/histogram?processed=1&bins=32", headers);
-            default: return own.Get("/api/slice?axis=y&processed=1", headers);
-          }
-        };
-        httplib::Result answer = send();
-        if (answer && answer->status == 409) ++superseded;
-        else if (!answer || answer->status != 200) {
-          ++failures;
-          std::fprintf(stderr, "%s\n", answer ? (std::to_string(answer->status) + " " + answer->body).c_str()
-                                                 : httplib::to_string(answer.error()).c_str());
-        }
+  Answers answers = fromClients(kClients, kEach, [&](httplib::Client& own, int index, int request) -> httplib::Result {
+    switch ((index + request) % 5) {
+      case 0: {
+        json document{{"fathom", 1}, {"steps", {{{"op", "gaussian"}, {"sigma", 0.5 + 0.1 * ((index * kEach + request) % 20)}}}}};
+        return own.Put("/api/document", headers, document.dump(), "application/json");
       }
-    });
-  for (auto& client : clients) client.join();
-  EXPECT_EQ(failures.load(), 0);
+      case 1:
+        return own.Post("/api/render", headers, json{{"width", 40}, {"height", 40}, {"client", "c" + std::to_string(index)}}.dump(),
+                        "application/json");
+      case 2:
+        return own.Post("/api/render", headers, json{{"width", 40}, {"height", 40}, {"quality", "preview"}}.dump(), "application/json");
+      case 3: return own.Get("/api/histogram?processed=1&bins=32", headers);
+      default: return own.Get("/api/slice?axis=y&processed=1", headers);
+    }
+  });
+  EXPECT_EQ(answers.failed, 0);
+  EXPECT_EQ(answers.ok + answers.superseded, kClients * kEach);
   // The server still answers, with the last document.
   EXPECT_EQ(get("/api/volume")->status, 200);
   EXPECT_EQ(post("/api/render", {{"width", 16}, {"height", 16}})->status, 200);
