@@ -125,7 +125,7 @@ Frame Exploration::render(const FrameRequest& request, const CancelToken& cancel
     viewSettingsTable().readInto(request.view, settings.view, "/view");
     settings.view.width = request.width;
     settings.view.height = request.height;
-    channels = renderChannels(*session_, document_, *displays_);
+    channels = renderChannels(*session_, document_, *displays_, settings.mode);
     if (request.preview) {
       for (size_t channel = 0; channel < channels.size(); ++channel)
         channels[channel].field = session_->previewField(int(channel));

@@ -14,9 +14,9 @@ void checkDocumentChannels(const TransferFunction& transferFunction, int channel
 }
 
 std::vector<RenderChannel> renderChannels(Session& session, const TransferFunction& transferFunction,
-                                          ChannelDisplays& displays, const ColoringOverride& override) {
+                                          ChannelDisplays& displays, const std::string& mode,
+                                          const ColoringOverride& override) {
   const int channelCount = session.volume().channelCount();
-  const std::string mode = transferFunction.renderSettings().mode;
   std::vector<RenderChannel> channels;
   for (int channel = 0; channel < channelCount; ++channel) {
     RenderChannel renderChannel;
@@ -39,7 +39,7 @@ RenderScene makeRenderScene(std::shared_ptr<const Volume> volume, const Transfer
   scene.settings = transferFunction.renderSettings();
   applyDefaultView(scene.settings, transferFunction.render, *volume);
   scene.displays = std::make_shared<ChannelDisplays>(volume);
-  scene.channels = renderChannels(*scene.session, transferFunction, *scene.displays, override);
+  scene.channels = renderChannels(*scene.session, transferFunction, *scene.displays, scene.settings.mode, override);
   return scene;
 }
 

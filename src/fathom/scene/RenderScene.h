@@ -12,6 +12,7 @@
 #include <functional>
 #include <memory>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "fathom/document/TransferFunction.h"
@@ -42,10 +43,11 @@ void checkDocumentChannels(const TransferFunction& transferFunction, int channel
 using ColoringOverride = std::function<void(int channel, ColoringSettings& coloring)>;
 
 // One RenderChannel per channel of the session's volume: the session's current fields with the
-// document's colorings, overridden, then resolved by `displays`. The session's chain must already
-// be the document's.
+// document's colorings, overridden, then resolved by `displays` for render mode `mode` (the
+// caller's render settings have it already). The session's chain must already be the document's.
 std::vector<RenderChannel> renderChannels(Session& session, const TransferFunction& transferFunction,
-                                          ChannelDisplays& displays, const ColoringOverride& override = {});
+                                          ChannelDisplays& displays, const std::string& mode,
+                                          const ColoringOverride& override = {});
 
 // Throws ParameterError naming the JSON path for bad coloring/render sections and for channels
 // the volume does not have.
