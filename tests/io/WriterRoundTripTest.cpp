@@ -7,6 +7,7 @@
 #include "IoTestSupport.h"
 #include "TestData.h"
 #include "fathom/core/Error.h"
+#include "fathom/io/OutputFile.h"
 #include "fathom/io/VolumeIO.h"
 
 namespace fathom {
@@ -128,9 +129,35 @@ TEST(WriterRoundTrip, NeverReplacesAnExistingFileUnlessAsked) {
   }
   // No temporary files are left behind.
   for (const auto& entry : std::filesystem::directory_iterator(folder))
-    EXPECT_EQ(entry.path().filename().string().find(".part"), std::string::npos) << entry.path();
+    EXPECT_EQ(entry.path().filename().string().find(".fathom-partial"), std::string::npos) << entry.path();
   EXPECT_THROW(writeVolume(volume, folder / "a.xyz"), ParameterError);
   EXPECT_THROW(writeVolume(volume, folder / "missing-folder" / "a.nrrd"), IoError);
+}
+
+// /dev/full answers every write with ENOSPC, as a full disk does.
+TEST(WriterRoundTrip, AFullDiskIsReportedUnderTheUsersNameWithTheReason) {
+  if (!std::filesystem::exists("/dev/full")) GTEST_SKIP() << "no /dev/full on this system";
+  const std::vector<uint8_t> bytes(4096, 7);
+  try {
+    writeFile("/dev/full", "out.nrrd", {bytes});
+    FAIL() << "writing to /dev/full succeeded";
+  } catch (const IoError& error) {
+    EXPECT_STREQ(error.what(), "out.nrrd: write failed: no space left on the device");
+  }
+}
+
+TEST(WriterRoundTrip, AFailedWriteNamesTheOutputNotItsTemporary) {
+  auto folder = test::temporaryDirectory("write-names");
+  try {
+    writeAtomically(folder / "out.tif", false, [](const std::filesystem::path& temporary) {
+      test::writeText(temporary, "half");
+      throw IoError(temporary.string() + ": cannot write TIFF row");
+    });
+    FAIL() << "the write's exception was swallowed";
+  } catch (const IoError& error) {
+    EXPECT_EQ(std::string(error.what()), (folder / "out.tif").string() + ": cannot write TIFF row");
+  }
+  EXPECT_TRUE(std::filesystem::is_empty(folder)) << "the temporary was left behind";
 }
 
 }  // namespace

@@ -37,7 +37,12 @@ TEST(RenderSettings, RejectsBadValuesWithTheirPath) {
             "/c/opacity_points/1/1: must be between 0 and 1");
   EXPECT_EQ(errorOf([] { renderSettingsTable().read(json{{"mode", "volume"}}, "/render"); }).rfind("/render/mode: unknown mode", 0), 0u);
   EXPECT_EQ(errorOf([] { renderSettingsTable().read(json{{"sample_distance", -1}}, "/render"); }),
-            "/render/sample_distance: must be > 0");
+            "/render/sample_distance: must be between 0.01 and 100 smallest voxel spacings");
+  // A vanishing distance made rays of unbounded length: the render ran without end.
+  EXPECT_EQ(errorOf([] { renderSettingsTable().read(json{{"sample_distance", 1e-9}}, "/render"); }),
+            "/render/sample_distance: must be between 0.01 and 100 smallest voxel spacings");
+  EXPECT_EQ(errorOf([] { renderSettingsTable().read(json{{"view", {{"zoom", 1e-300}}}}, "/render"); }),
+            "/render/view/zoom: must be between 0.001 and 10000");
   EXPECT_EQ(errorOf([] { renderSettingsTable().read(json{{"view", {{"width", 2.5}}}}, "/render"); }),
             "/render/view/width: must be an integer from 1 to 16384");
   EXPECT_EQ(errorOf([] { renderSettingsTable().read(json{{"background", "mauve"}}, "/render"); }).rfind("/render/background:", 0), 0u);

@@ -4,7 +4,6 @@
 #include <nlohmann/json.hpp>
 
 #include <cstdio>
-#include <fstream>
 #include <iostream>
 
 #include "commands/CommandLine.h"
@@ -35,9 +34,7 @@ int runAutotf(const AutotfArgs& args) {
   nlohmann::json document =
       autoTransferFunctionDocument(volume, args.channel, options, args.peaks, "fathom autotf " + args.input.path);
   writeAtomically(args.output, args.force, [&](const std::filesystem::path& temporary) {
-    std::ofstream stream(temporary, std::ios::binary);
-    stream << document.dump(2) << "\n";
-    if (!stream.flush()) throw IoError(args.output + ": cannot write");
+    writeFile(temporary, args.output, document.dump(2) + "\n");
   });
   std::string description = document["description"];
   std::printf("%s: %s\n", args.output.c_str(), description.substr(description.find(": ") + 2).c_str());

@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <sstream>
 
 #include "fathom/image/BitmapFont.h"
@@ -303,9 +302,7 @@ void writePlot(const HistogramPlot& plot, const std::filesystem::path& path, boo
   else if (extension == ".json") text = histogramJson(plot);
   else throw ParameterError(path.string() + ": unknown plot format '" + extension + "' (use .png, .svg, .csv or .json)");
   writeAtomically(path, overwrite, [&](const std::filesystem::path& temporary) {
-    std::ofstream stream(temporary, std::ios::binary);
-    stream << text;
-    if (!stream.flush()) throw IoError(path.string() + ": cannot write");
+    writeFile(temporary, path, text);
   });
 }
 

@@ -286,9 +286,7 @@ json toJson(const TransferFunction& tf) {
 void writeTransferFunction(const TransferFunction& tf, const std::filesystem::path& path, bool overwrite) {
   std::string text = toJson(tf).dump(2) + "\n";
   writeAtomically(path, overwrite, [&](const std::filesystem::path& temporary) {
-    std::ofstream stream(temporary, std::ios::binary);
-    stream << text;
-    if (!stream.flush()) throw IoError(path.string() + ": cannot write the transfer-function document");
+    writeFile(temporary, path, text);
   });
 }
 

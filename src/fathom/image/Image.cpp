@@ -5,7 +5,6 @@
 
 #include <cstdio>
 #include <cstring>
-#include <fstream>
 #include <memory>
 
 #include "fathom/core/Error.h"
@@ -81,10 +80,7 @@ std::vector<uint8_t> encodeJpeg(const Image& image, int quality) {
 namespace {
 void writeBytes(const std::vector<uint8_t>& bytes, const std::filesystem::path& path, bool overwrite) {
   writeAtomically(path, overwrite, [&](const std::filesystem::path& temporary) {
-    std::ofstream stream(temporary, std::ios::binary);
-    stream.write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
-    stream.close();
-    if (!stream) throw IoError(path.string() + ": write failed");
+    writeFile(temporary, path, {bytes});
   });
 }
 }  // namespace

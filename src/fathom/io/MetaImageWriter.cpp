@@ -1,6 +1,5 @@
 // MetaImage: .mha with the data inside (LOCAL), or .mhd plus a .raw/.zraw data file next to it;
 // float32 little-endian, zlib-compressed unless asked not to; orientation as TransformMatrix.
-#include <fstream>
 
 #include "fathom/core/Error.h"
 #include "fathom/io/Compression.h"
@@ -14,12 +13,7 @@ namespace {
 
 void writeBytes(const std::filesystem::path& target, const std::string& header, const std::vector<uint8_t>& data,
                 const std::string& name) {
-  std::ofstream stream(target, std::ios::binary);
-  if (!stream) throw IoError(name + ": cannot open for writing");
-  stream.write(header.data(), std::streamsize(header.size()));
-  stream.write(reinterpret_cast<const char*>(data.data()), std::streamsize(data.size()));
-  stream.close();
-  if (!stream) throw IoError(name + ": write failed (disk full?)");
+  writeFile(target, name, {std::span(reinterpret_cast<const uint8_t*>(header.data()), header.size()), data});
 }
 
 }  // namespace

@@ -3,7 +3,7 @@
 // most NRRD) are turned into NIfTI's RAS+ by negating x and y.
 #include <cmath>
 #include <cstring>
-#include <fstream>
+#include "fathom/io/OutputFile.h"
 
 #include "fathom/core/Error.h"
 #include "fathom/io/Compression.h"
@@ -111,11 +111,7 @@ void writeNifti(const Volume& volume, const std::filesystem::path& target, int l
   std::vector<uint8_t> data = planarFloatBytes(volume);
   file.insert(file.end(), data.begin(), data.end());
   if (compress) file = gzipBytes(file, target.string(), level);
-  std::ofstream stream(target, std::ios::binary);
-  if (!stream) throw IoError(target.string() + ": cannot open for writing");
-  stream.write(reinterpret_cast<const char*>(file.data()), std::streamsize(file.size()));
-  stream.close();
-  if (!stream) throw IoError(target.string() + ": write failed (disk full?)");
+  writeFile(target, target, {file});
 }
 
 }  // namespace fathom

@@ -1,7 +1,7 @@
 // NRRD: one attached file, float32 little-endian, gzip unless asked not to; geometry as space
 // directions and space origin so orientation survives; channels as a leading "vector" axis.
 #include <cstdio>
-#include <fstream>
+#include "fathom/io/OutputFile.h"
 
 #include "fathom/core/Error.h"
 #include "fathom/io/Compression.h"
@@ -75,12 +75,7 @@ void writeNrrd(const Volume& volume, const std::filesystem::path& target, const 
   header += "\n";
   std::vector<uint8_t> data = interleavedFloatBytes(volume);
   if (compress) data = gzipBytes(data, finalPath.string(), level);
-  std::ofstream stream(target, std::ios::binary);
-  if (!stream) throw IoError(finalPath.string() + ": cannot open for writing");
-  stream.write(header.data(), std::streamsize(header.size()));
-  stream.write(reinterpret_cast<const char*>(data.data()), std::streamsize(data.size()));
-  stream.close();
-  if (!stream) throw IoError(finalPath.string() + ": write failed (disk full?)");
+  writeFile(target, finalPath, {std::span(reinterpret_cast<const uint8_t*>(header.data()), header.size()), data});
 }
 
 }  // namespace fathom

@@ -1,7 +1,10 @@
 #include "fathom/io/OutputFile.h"
 
+#include <fcntl.h>
 #include <unistd.h>
 
+#include <cerrno>
+#include <cstring>
 #include <random>
 
 #include "fathom/core/Error.h"
@@ -32,6 +35,58 @@ void checkNotInput(const std::filesystem::path& output, const std::filesystem::p
     throw IoError(output.string() + ": is the input file; write the result under another name");
 }
 
+std::string systemReason(int error) {
+  if (error == ENOSPC) return "no space left on the device";
+  if (error == EDQUOT) return "disk quota exceeded";
+  return std::strerror(error);
+}
+
+namespace {
+
+// The same exception type with every mention of the temporary replaced by the user's name.
+[[noreturn]] void rethrowNaming(const std::filesystem::path& temporary, const std::filesystem::path& path) {
+  auto renamed = [&](const std::exception& error) {
+    std::string message = error.what();
+    const std::string hidden = temporary.string();
+    for (size_t at = message.find(hidden); at != std::string::npos; at = message.find(hidden, at + 1))
+      message.replace(at, hidden.size(), path.string());
+    return message;
+  };
+  try {
+    throw;
+  } catch (const IoError& error) {
+    throw IoError(renamed(error));
+  } catch (const InputError& error) {
+    throw InputError(renamed(error));
+  }
+}
+
+}  // namespace
+
+void writeFile(const std::filesystem::path& file, const std::filesystem::path& shownAs,
+               std::initializer_list<std::span<const uint8_t>> pieces) {
+  const int descriptor = ::open(file.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+  if (descriptor < 0) throw IoError(shownAs.string() + ": cannot open for writing: " + systemReason(errno));
+  for (std::span<const uint8_t> piece : pieces) {
+    while (!piece.empty()) {
+      const ssize_t written = ::write(descriptor, piece.data(), piece.size());
+      if (written < 0 && errno == EINTR) continue;
+      if (written <= 0) {
+        const int error = written < 0 ? errno : ENOSPC;
+        ::close(descriptor);
+        throw IoError(shownAs.string() + ": write failed: " + systemReason(error));
+      }
+      piece = piece.subspan(size_t(written));
+    }
+  }
+  // Network and some local file systems report a full disk only when the file is closed.
+  if (::close(descriptor) != 0) throw IoError(shownAs.string() + ": write failed: " + systemReason(errno));
+}
+
+void writeFile(const std::filesystem::path& file, const std::filesystem::path& shownAs, std::string_view text) {
+  writeFile(file, shownAs, {std::span(reinterpret_cast<const uint8_t*>(text.data()), text.size())});
+}
+
 void writeAtomically(const std::filesystem::path& path, bool overwrite,
                      const std::function<void(const std::filesystem::path&)>& write) {
   checkWritable(path, overwrite);
@@ -52,7 +107,7 @@ void writeAtomically(const std::filesystem::path& path, bool overwrite,
   } catch (...) {
     std::error_code ignored;
     std::filesystem::remove(temporary, ignored);
-    throw;
+    rethrowNaming(temporary, path);
   }
 }
 

@@ -3,8 +3,13 @@
 // asked (--force), and a failed or interrupted write never leaves a half-written file in place of
 // a good one (the data goes to a temporary file in the same folder, renamed over the target only
 // once complete).
+#include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <initializer_list>
+#include <span>
+#include <string>
+#include <string_view>
 
 namespace fathom {
 
@@ -13,8 +18,19 @@ void checkWritable(const std::filesystem::path& path, bool overwrite);
 // Refuses to write over the file being read (IoError), with or without --force.
 void checkNotInput(const std::filesystem::path& output, const std::filesystem::path& input);
 
+// Writes the pieces one after another into `file` (created or truncated). A failure throws
+// IoError naming `shownAs` -- the name the user gave, not the temporary's -- with the system's
+// reason ("no space left on the device").
+void writeFile(const std::filesystem::path& file, const std::filesystem::path& shownAs,
+               std::initializer_list<std::span<const uint8_t>> pieces);
+void writeFile(const std::filesystem::path& file, const std::filesystem::path& shownAs, std::string_view text);
+
+// The reason for a system error code in the user's words ("no space left on the device").
+std::string systemReason(int error);
+
 // Calls write(temporaryPath), then renames it to `path`. On any exception the temporary file is
-// removed and the exception propagates.
+// removed and the exception propagates; a message that names the temporary names `path` instead,
+// since the temporary no longer exists and the user never chose its name.
 void writeAtomically(const std::filesystem::path& path, bool overwrite,
                      const std::function<void(const std::filesystem::path& temporaryPath)>& write);
 

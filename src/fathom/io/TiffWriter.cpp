@@ -1,9 +1,11 @@
 // TIFF stack with ImageJ hyperstack metadata (so Fiji opens it with its spacing and channels):
 // float32 pages, channel fastest (ImageJ's czt order), XResolution/YResolution = pixels per unit,
 // spacing= for z, deflate-compressed unless asked not to; BigTIFF beyond 4 GiB.
+#include <cerrno>
 #include <cmath>
 
 #include "fathom/core/Error.h"
+#include "fathom/io/OutputFile.h"
 #include "fathom/io/TiffHandle.h"
 #include "fathom/io/VolumeWriters.h"
 #include "fathom/volume/Statistics.h"
@@ -59,10 +61,16 @@ void writeTiffStack(const Volume& volume, const std::filesystem::path& target, i
                      uint16_t(std::min<int64_t>(grid.dims.z * channels, 65535)));
       }
       const float* source = volume.channel(channel).data() + z * int64_t(plane);
+      // libtiff's own message says only "Write error"; errno says why (a full disk).
+      auto failure = [&](const char* what) {
+        const int error = errno;
+        return IoError(handle.describeFailure(what) + (error ? ": " + systemReason(error) : std::string()));
+      };
+      errno = 0;
       for (int64_t y = 0; y < grid.dims.y; ++y)
         if (TIFFWriteScanline(tiff, const_cast<float*>(source + y * grid.dims.x), uint32_t(y), 0) < 0)
-          throw IoError(handle.describeFailure("cannot write TIFF row"));
-      if (!TIFFWriteDirectory(tiff)) throw IoError(handle.describeFailure("cannot write TIFF page"));
+          throw failure("cannot write TIFF row");
+      if (!TIFFWriteDirectory(tiff)) throw failure("cannot write TIFF page");
     }
 }
 

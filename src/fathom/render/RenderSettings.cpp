@@ -137,7 +137,8 @@ const SettingTable<ViewSettings>& viewSettingsTable() {
   static const SettingTable<V> table(
       {setting(&V::azimuth, withFlag(number("azimuth", -kInfinity, kInfinity, "degrees", "camera azimuth about +z"), "azimuth")),
        setting(&V::elevation, withFlag(number("elevation", -90, 90, "degrees", "camera elevation"), "elevation")),
-       setting(&V::zoom, withFlag(positive("zoom", "", "zoom factor; 1 fits the volume"), "zoom")),
+       // Bounded so that a typo cannot ask for a view inside one voxel or a volume smaller than a pixel.
+       setting(&V::zoom, withFlag(number("zoom", 1e-3, 1e4, "", "zoom factor; 1 fits the volume"), "zoom")),
        setting(&V::pan, withFlag(ofType(number("pan", -kInfinity, kInfinity, "bounding radii", "image-plane offset of the view"),
                                         SettingType::Numbers, 2),
                                  "pan")),
@@ -161,8 +162,10 @@ const SettingTable<RenderSettings>& renderSettingsTable() {
   static const SettingTable<R> table({
       setting(&R::mode, withFlag(choice("mode", renderModeNames(), "what a pixel shows (see the table of modes)"), "mode")),
       nested(&R::view, number("view", -kInfinity, kInfinity, "", "the camera and the image size"), viewSettingsTable()),
+      // At least 1/100 of a voxel: finer sampling shows nothing new, and a vanishing distance would
+      // make a ray of unbounded length.
       setting(&R::sampleDistance,
-              withFlag(positive("sample_distance", "smallest voxel spacings", "distance between samples along a ray"),
+              withFlag(number("sample_distance", 0.01, 100, "smallest voxel spacings", "distance between samples along a ray"),
                        "sample-distance")),
       setting(&R::background, withFlag(ofType(number("background", 0, 1, "", "background color"), SettingType::Color, 4), "background")),
       setting(&R::isoValues, withFlag(ofType(number("iso_values", -kInfinity, kInfinity, "intensity", "iso mode: the iso-values"),
