@@ -15,6 +15,7 @@
 
 #include "fathom/core/Error.h"
 #include "fathom/core/Memory.h"
+#include "fathom/io/DicomStructure.h"
 #include "fathom/io/FileBytes.h"
 #include "fathom/io/HeaderText.h"
 #include "fathom/io/VoxelDecoding.h"
@@ -78,30 +79,6 @@ bool readSliceInfo(const std::filesystem::path& path, SliceInfo& info) {
   return true;
 }
 
-// Where the pixel data's value starts in the file, 0 when no pixel data element of `expected`
-// bytes is found. GDCM fills a pixel data element cut short by the end of the file with zeros,
-// so the bytes really present are the file's size less this offset. The element is searched from
-// the end (it is the last of an image file; an icon's nested pixel data comes before it) and
-// recognized by its tag and by the length it claims, so pixel values that happen to spell the
-// tag are not taken for it.
-uint64_t pixelValueOffset(const std::filesystem::path& path, uint64_t expected) {
-  const std::vector<uint8_t> bytes = readFileBytes(path);
-  auto read32 = [&](size_t at, bool little) {
-    const uint8_t* p = bytes.data() + at;
-    return little ? uint32_t(p[0]) | uint32_t(p[1]) << 8 | uint32_t(p[2]) << 16 | uint32_t(p[3]) << 24
-                  : uint32_t(p[3]) | uint32_t(p[2]) << 8 | uint32_t(p[1]) << 16 | uint32_t(p[0]) << 24;
-  };
-  for (size_t at = bytes.size() >= 12 ? bytes.size() - 11 : 0; at-- > 0;) {
-    const bool little = bytes[at] == 0xe0 && bytes[at + 1] == 0x7f && bytes[at + 2] == 0x10 && bytes[at + 3] == 0x00;
-    const bool big = bytes[at] == 0x7f && bytes[at + 1] == 0xe0 && bytes[at + 2] == 0x00 && bytes[at + 3] == 0x10;
-    if (!little && !big) continue;
-    const bool explicitVr = bytes[at + 4] == 'O' && (bytes[at + 5] == 'B' || bytes[at + 5] == 'W');
-    const uint32_t length = explicitVr ? read32(at + 8, little) : read32(at + 4, little);
-    if (length == expected || (length & 1 && length == expected + 1)) return at + (explicitVr ? 12 : 8);
-  }
-  return 0;
-}
-
 // Slices sorted along the normal must be evenly spaced: two at one position (a duplicate file)
 // or one gap wider than the others (a missing slice) would give the stack a wrong geometry.
 void checkSliceSpacing(const std::vector<SliceInfo>& slices, const std::string& name) {
@@ -156,9 +133,13 @@ Volume readDicomSeries(const std::vector<std::filesystem::path>& files, const st
   for (const auto& path : files) {
     SliceInfo info;
     bool magic = hasDicomMagic(path);
+    // GDCM aborts the process on some damaged files; only files whose structure holds reach it.
+    const DicomStructure structure = checkDicomStructure(path);
+    if (structure.verdict == DicomStructure::Verdict::Damaged)
+      throw InputError(path.string() + ": damaged DICOM file: " + structure.problem);
     bool ok = false;
     try {
-      ok = readSliceInfo(path, info);
+      ok = structure.verdict == DicomStructure::Verdict::Sound && readSliceInfo(path, info);
     } catch (const std::exception&) {
       ok = false;
     }
@@ -169,7 +150,8 @@ Volume readDicomSeries(const std::vector<std::filesystem::path>& files, const st
       std::string extension = path.extension().string();
       for (char& c : extension) c = char(std::tolower(static_cast<unsigned char>(c)));
       if (extension == ".dcm" || extension == ".dicom")
-        throw InputError(path.string() + ": not a readable DICOM file (empty or damaged), in a DICOM series");
+        throw InputError(path.string() + ": not a readable DICOM file (empty or damaged" +
+                         (structure.problem.empty() ? std::string() : ": " + structure.problem) + "), in a DICOM series");
       continue;  // not DICOM: licence files, CSVs and the like sit next to slices
     }
     bySeries[info.series].push_back(std::move(info));
@@ -270,14 +252,15 @@ Volume readDicomSeries(const std::vector<std::filesystem::path>& files, const st
                        std::string(toString(type)));
     }
     uint64_t expected = payloadBytes({width, height, frames}, samples, type, file);
-    // GDCM reads a cut-off file without complaint; native (unencapsulated) pixel data must hold
-    // every byte the dimensions promise.
+    // Native (unencapsulated) pixel data must claim every byte the dimensions promise; that the
+    // claimed bytes are in the file checkDicomStructure has made sure (GDCM zero-fills a cut-off
+    // element). YBR_FULL_422 stores two bytes per pixel for three samples.
     if (!image.GetTransferSyntax().IsEncapsulated()) {
       const gdcm::DataSet& dataSet = reader.GetFile().GetDataSet();
       const gdcm::Tag pixelTag(0x7fe0, 0x0010);
       const gdcm::ByteValue* pixels = dataSet.FindDataElement(pixelTag) ? dataSet.GetDataElement(pixelTag).GetByteValue() : nullptr;
-      requirePayload(pixels ? uint64_t(pixels->GetLength()) : 0, expected, file);
-      requirePayload(fileSizeOf(slices[index].path) - pixelValueOffset(slices[index].path, expected), expected, file);
+      const bool subsampled = image.GetPhotometricInterpretation() == gdcm::PhotometricInterpretation::YBR_FULL_422;
+      requirePayload(pixels ? uint64_t(pixels->GetLength()) : 0, subsampled ? expected / 3 * 2 : expected, file);
     }
     uint64_t length = image.GetBufferLength();
     requirePayload(length, expected, file);
