@@ -5,7 +5,7 @@ JOBS ?= $(shell nproc)
 SAMPLE ?= data/ct-head.nii.gz
 FATHOM = $(BUILD)/fathom
 
-.PHONY: all deps configure build test demo bench clean
+.PHONY: all deps configure build test demo bench sanitize fuzz clean
 
 all: build
 
@@ -31,6 +31,21 @@ bench: build
 	./scripts/bench-first-image.sh
 	./scripts/bench-ops.sh
 	./scripts/bench-render.sh
+
+# The whole test suite under AddressSanitizer and UndefinedBehaviorSanitizer (a separate build;
+# slower, so not part of make test: run before a release and after changes to memory handling).
+SANITIZE_BUILD ?= build-sanitize
+sanitize: deps
+	@cmake -S . -B $(SANITIZE_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFATHOM_SANITIZE=ON -DFATHOM_BUILD_BENCH=OFF \
+	  > $(SANITIZE_BUILD).configure.log 2>&1 || (cat $(SANITIZE_BUILD).configure.log; exit 1)
+	@cmake --build $(SANITIZE_BUILD) -j $(JOBS)
+	@cd $(SANITIZE_BUILD) && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
+	  ctest --output-on-failure -j $(JOBS) --timeout 1800
+
+# The fuzzing campaign (clang, libFuzzer): FUZZ_SECONDS per parser, corpus growth kept in fuzz/corpus.
+FUZZ_SECONDS ?= 600
+fuzz: deps
+	@./scripts/fuzz-campaign.sh $(FUZZ_SECONDS)
 
 clean:
 	rm -rf $(BUILD) $(BUILD).configure.log

@@ -159,4 +159,70 @@ i = mutated.find(struct.pack('<HHI', 256, 3, 1))  # ImageWidth (SHORT)
 if i >= 0:
     struct.pack_into('<HHIH', mutated, i, 256, 3, 1, 60000)
 put('fuzz_tiff', 'mut-width.tif', bytes(mutated))
+
+# DICOM: built element by element (PS3.5), explicit and implicit little endian, big endian, a
+# nested sequence, encapsulated pixel data, and cuts; the first bytes of a real slice.
+def dicom_element(group, number, vr, value, explicit=True, little=True):
+    e = '<' if little else '>'
+    if len(value) % 2:
+        value += b'\0' if vr in ('UI', 'OB') else b' '
+    head = struct.pack(e + 'HH', group, number)
+    if not explicit:
+        return head + struct.pack(e + 'I', len(value)) + value
+    if vr in ('OB', 'OW', 'SQ', 'UN', 'UT'):
+        return head + vr.encode() + b'\0\0' + struct.pack(e + 'I', len(value)) + value
+    return head + vr.encode() + struct.pack(e + 'H', len(value)) + value
+
+def dicom(syntax='1.2.840.10008.1.2.1', explicit=True, little=True, extra=b'', pixels=None):
+    meta = (dicom_element(2, 1, 'OB', b'\0\1') + dicom_element(2, 2, 'UI', b'1.2.840.10008.5.1.4.1.1.4') +
+            dicom_element(2, 3, 'UI', b'1.2.3.4') + dicom_element(2, 0x10, 'UI', syntax.encode()))
+    out = b'\0' * 128 + b'DICM' + dicom_element(2, 0, 'UL', struct.pack('<I', len(meta))) + meta
+    e = '<' if little else '>'
+    el = lambda g, n, vr, v: dicom_element(g, n, vr, v, explicit, little)
+    out += el(8, 0x60, 'CS', b'MR') + extra + el(0x20, 0x32, 'DS', b'0\\0\\0') + el(0x20, 0x37, 'DS', b'1\\0\\0\\0\\1\\0')
+    out += el(0x28, 2, 'US', struct.pack(e + 'H', 1)) + el(0x28, 4, 'CS', b'MONOCHROME2')
+    out += el(0x28, 0x10, 'US', struct.pack(e + 'H', 3)) + el(0x28, 0x11, 'US', struct.pack(e + 'H', 4))
+    out += el(0x28, 0x30, 'DS', b'0.5\\0.5') + el(0x28, 0x100, 'US', struct.pack(e + 'H', 16))
+    out += el(0x28, 0x101, 'US', struct.pack(e + 'H', 16)) + el(0x28, 0x103, 'US', struct.pack(e + 'H', 0))
+    out += pixels if pixels is not None else el(0x7fe0, 0x10, 'OW', ramp[:12].astype(e + 'u2').tobytes())
+    return out
+item = struct.pack('<HHI', 0xfffe, 0xe000, 0xffffffff) + dicom_element(8, 0x1150, 'UI', b'1.2.3') + \
+    struct.pack('<HHI', 0xfffe, 0xe00d, 0)
+sequence = struct.pack('<HH', 8, 0x1140) + b'SQ\0\0' + struct.pack('<I', 0xffffffff) + item + \
+    struct.pack('<HHI', 0xfffe, 0xe0dd, 0)
+fragments = struct.pack('<HH', 0x7fe0, 0x10) + b'OB\0\0' + struct.pack('<I', 0xffffffff) + \
+    struct.pack('<HHI', 0xfffe, 0xe000, 0) + struct.pack('<HHI', 0xfffe, 0xe000, 4) + b'\xff\xd8\xff\xd9' + \
+    struct.pack('<HHI', 0xfffe, 0xe0dd, 0)
+put('fuzz_dicom', 'explicit.dcm', dicom())
+put('fuzz_dicom', 'implicit.dcm', dicom('1.2.840.10008.1.2', explicit=False))
+put('fuzz_dicom', 'big-endian.dcm', dicom('1.2.840.10008.1.2.2', little=False))
+put('fuzz_dicom', 'sequence.dcm', dicom(extra=sequence))
+put('fuzz_dicom', 'encapsulated.dcm', dicom('1.2.840.10008.1.2.4.50', pixels=fragments))
+put('fuzz_dicom', 'mislabelled.dcm', dicom(explicit=False))
+put('fuzz_dicom', 'mut-truncated.dcm', dicom()[:300])
+put('fuzz_dicom', 'mut-open-sequence.dcm', dicom(extra=sequence[:-8]))
+scout = os.path.join(shared, 'tcia-mr-scout-dicom', '1-1.dcm')
+if os.path.exists(scout):
+    put('fuzz_dicom', 'real-scout-head.dcm', open(scout, 'rb').read()[:4096])
+
+# Transfer-function documents and --step strings, as the server and the command line get them.
+put('fuzz_document', 'steps.json', '{"fathom": 1, "steps": [{"op": "median", "size": 3}, {"op": "gaussian", "sigma": 1.5},'
+    ' {"op": "laplacian_sharpen", "enabled": false}]}')
+put('fuzz_document', 'render.json', '{"fathom": 1, "steps": [], "render": {"mode": "dvr", "sample_distance": 0.5,'
+    ' "view": {"azimuth": 30, "elevation": 20, "zoom": 1.5, "width": 64, "height": 48}, "crop": [0, 10, 0, 10, 0, 5]},'
+    ' "coloring": {"colormap": "magma", "range": [10, 900], "opacity_points": [[10, 0], [900, 0.8]],'
+    ' "layers": [{"low": 280, "center": 300, "high": 320, "color": [1, 0.5, 0.2], "opacity": 0.6}]}}')
+put('fuzz_document', 'channels.json', '{"fathom": 1, "steps": [{"op": "gaussian", "sigma": 1}], "channels": ['
+    '{"channel": 0, "steps": [{"op": "median", "size": 3}], "coloring": {"colormap": "green"}},'
+    ' {"channel": 1, "enabled": false}]}')
+put('fuzz_document', 'intensity.json', '{"fathom": 1, "steps": [{"op": "intensity_map", "points": [[0, 0], [100, 1]]},'
+    ' {"op": "window", "low": 0, "high": 50}, {"op": "equalize", "bins": 256}]}')
+put('fuzz_document', 'mut-huge.json', '{"fathom": 1, "steps": [{"op": "gaussian", "sigma": 1e400}]}')
+put('fuzz_document', 'mut-version.json', '{"fathom": 99, "steps": []}')
+for name, text in [('gaussian', 'gaussian:sigma=1.5,physical=true'), ('median', 'median'),
+                   ('points', 'intensity_map:points=[[0,0],[100,1]]'), ('points-short', 'intensity_map:points=0:0;100:1'),
+                   ('window', 'window:low=10,high=200'), ('diffusion', 'diffusion:iterations=5,conductance=0.3'),
+                   ('unsharp', 'unsharp:k=0.7,size=5'), ('mut-unknown', 'gaussian:sgima=1'),
+                   ('mut-range', 'median:size=1e300')]:
+    put('fuzz_step', name + '.txt', text)
 print('corpus written')
