@@ -202,6 +202,57 @@ TEST(Cache, ConcurrentRequestsWhileParametersChange) {
   EXPECT_GT(completed.load() + cancelled.load(), 0);
 }
 
+// The load a server puts on the library (make sanitize runs this under ASan and UBSan): several
+// sessions over one shared volume, each with a budget of a few bricks so that every request
+// evicts, edited, cancelled, evaluated and previewed from many tasks at once. Every evaluation
+// that completes has the values of the chain it was made for.
+TEST(Cache, ManySessionsEditEvaluateAndCancelAtOnceUnderATinyBudget) {
+  auto volume = noise({40, 36, 30});
+  auto stepsA = threeSteps().steps;
+  auto stepsB = stepsA;
+  stepsB[2].params["strength"] = 1.5;
+  auto expectedA = reconstructed(volume, stepsA);
+  auto expectedB = reconstructed(volume, stepsB);
+  constexpr int kSessions = 4;
+  std::vector<std::unique_ptr<Session>> sessions;
+  for (int index = 0; index < kSessions; ++index)
+    sessions.push_back(std::make_unique<Session>(
+        volume, Chain{stepsA},
+        SessionOptions{.mode = index % 2 ? EvaluationMode::Hybrid : EvaluationMode::Integrated,
+                       .memoryBudget = 48 << 10, .brickSize = 8, .previewVoxels = 4096}));
+  const uint64_t keyA = sessions[0]->evaluation()->key();
+  std::atomic<int> completed{0}, cancelled{0}, wrong{0};
+  parallelFor(0, 160, 1, [&](int64_t begin, int64_t end) {
+    for (int64_t index = begin; index < end; ++index) {
+      Session& session = *sessions[size_t(index % kSessions)];
+      std::mt19937 random{uint32_t(index)};
+      try {
+        switch (index / kSessions % 5) {
+          case 0: session.setStepParameter(2, "strength", index % 3 ? 1.5 : 0.5); break;
+          case 1: session.cancel(); break;
+          case 2: session.previewField()->ensure(session.previewField()->grid().bounds()); break;
+          default: {
+            Box box = test::randomBox(random, volume->dims());
+            auto evaluation = session.evaluation();
+            std::vector<float> values(size_t(box.voxelCount()));
+            evaluation->evaluate(box, values);
+            const auto& expected = evaluation->key() == keyA ? expectedA : expectedB;
+            if (bitDifferences(cut(expected, volume->grid(), box), values, "many sessions") != 0) ++wrong;
+            ++completed;
+          }
+        }
+      } catch (const CancelledError&) {
+        ++cancelled;
+      }
+    }
+  });
+  EXPECT_EQ(wrong.load(), 0);
+  EXPECT_GT(completed.load(), 0);
+  uint64_t evictions = 0;
+  for (const auto& session : sessions) evictions += session->stats().evictions;
+  EXPECT_GT(evictions, 0u);
+}
+
 TEST(Cancellation, AnEditCancelsTheOldFieldButKeepsItsBricks) {
   auto volume = noise({48, 48, 48});
   Session session(volume, threeSteps(), {.mode = EvaluationMode::Integrated, .brickSize = 16});
