@@ -6,7 +6,8 @@
 # executions, corpus growth and findings -- what docs/formats.md records.
 #
 #   scripts/fuzz-campaign.sh [SECONDS_PER_TARGET (600)] [TARGET...]
-#   FUZZ_BUILD (build-fuzz) and FUZZ_JOBS (all cores) choose the build folder and the parallelism.
+#   FUZZ_BUILD (build-fuzz) chooses the build folder; FUZZ_JOBS (all cores) the build's jobs and the
+#   fuzzing processes per target (libFuzzer's -fork), so SECONDS is wall time on that many cores.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 seconds="${1:-600}"
@@ -37,7 +38,7 @@ for target in "${targets[@]}"; do
   log="$build/$target.log"
   before=$(find "$corpus" -type f | wc -l)
   # Fork mode keeps going after a finding, so one campaign reports all of them.
-  UBSAN_OPTIONS=print_stacktrace=1 "$binary" -fork=1 -ignore_crashes=1 -ignore_ooms=1 -ignore_timeouts=1 \
+  UBSAN_OPTIONS=print_stacktrace=1 "$binary" -fork="$jobs" -ignore_crashes=1 -ignore_ooms=1 -ignore_timeouts=1 \
     -max_total_time="$seconds" -max_len=8192 -rss_limit_mb=4096 -malloc_limit_mb=2048 -timeout=10 \
     -artifact_prefix="$findings/" "$grown" "$corpus" > "$log" 2>&1 || true
   executions=$(grep -o '^#[0-9]*' "$log" | tail -1 | tr -d '#')
