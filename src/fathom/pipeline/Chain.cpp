@@ -167,7 +167,14 @@ TransferStep parseStepArgument(std::string_view argument) {
       step.params[name] = parseValue(*spec, text, context);
     }
   }
-  validateStep(step, whole);
+  try {
+    validateStep(step, "");
+  } catch (const ParameterError& error) {
+    // "--step 'median:size=9': size: ..." -- the argument, then the parameter, as above.
+    std::string message = error.what();
+    if (message.rfind('/', 0) == 0) message.erase(0, 1);
+    throw ParameterError(whole + ": " + message);
+  }
   return step;
 }
 
