@@ -54,6 +54,9 @@ find_package(GDCM REQUIRED)
 # (TLS, compression) that the header must see to match it.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+# Zarr chunk codecs (no C++ Zarr library is packaged in Debian; io/OmeZarrReader uses these).
+pkg_check_modules(BLOSC REQUIRED IMPORTED_TARGET blosc)
+pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
 
 # One library; every front end (the command today, the browser server and bindings later) links it.
 file(GLOB_RECURSE FATHOM_SOURCES CONFIGURE_DEPENDS src/fathom/*.cpp)
@@ -70,7 +73,8 @@ target_include_directories(fathom PUBLIC src)
 target_link_libraries(fathom
   PUBLIC TBB::tbb Threads::Threads
   PRIVATE ZLIB::ZLIB BZip2::BZip2 PNG::PNG JPEG::JPEG TIFF::TIFF nlohmann_json::nlohmann_json
-          pugixml::pugixml gdcmMSFF gdcmDSED gdcmCommon PkgConfig::HTTPLIB)
+          pugixml::pugixml gdcmMSFF gdcmDSED gdcmCommon PkgConfig::HTTPLIB
+          PkgConfig::BLOSC PkgConfig::ZSTD)
 target_include_directories(fathom PRIVATE ${GDCM_INCLUDE_DIRS})
 
 file(GLOB_RECURSE FATHOM_APP_SOURCES CONFIGURE_DEPENDS apps/fathom/*.cpp)

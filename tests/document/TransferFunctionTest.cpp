@@ -208,6 +208,9 @@ TEST(StepArgument, RejectsWithTheParameter) {
       {"intensity_map:points=0:0;1", "not a point"},
       {"median:size=3,size=5", "given twice"},
       {":size=3", "missing the operation name"},
+      // Found by fuzzing: a number beyond double escaped as an internal error.
+      {"intensity_map:points=[[-111111111111.1111e1111,0],[1,1]]", "is not a list like"},
+      {"median:size=1e300", "size: parameter 'size'"},
   };
   for (const auto& testCase : cases) {
     try {

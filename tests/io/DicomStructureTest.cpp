@@ -60,6 +60,9 @@ struct DicomOptions {
   bool declareImplicit = false;       // what the meta information says
   bool openSequence = false;          // an undefined-length sequence never closed
   bool frameIncrementOnly = false;    // (0028,0009) without (0028,0008)
+  uint16_t samplesPerPixel = 1;
+  uint16_t bitsStored = 16;
+  const char* metaUidVr = "UI";       // a VR GDCM does not know here aborted it
 };
 
 // A 4 x 3 u16 MR slice whose voxel i holds 100 + 7 i.
@@ -68,7 +71,7 @@ Bytes dicomSlice(const DicomOptions& options = {}) {
   file.insert(file.end(), {'D', 'I', 'C', 'M'});
   Bytes meta;
   element(meta, 0x0002, 0x0001, "OB", {0, 1});
-  element(meta, 0x0002, 0x0002, "UI", uid("1.2.840.10008.5.1.4.1.1.4"));
+  element(meta, 0x0002, 0x0002, options.metaUidVr, uid("1.2.840.10008.5.1.4.1.1.4"));
   element(meta, 0x0002, 0x0003, "UI", uid("1.2.3.4.5.6.7"));
   element(meta, 0x0002, 0x0010, "UI", uid(options.declareImplicit ? "1.2.840.10008.1.2" : "1.2.840.10008.1.2.1"));
   Bytes groupLength;
@@ -89,7 +92,7 @@ Bytes dicomSlice(const DicomOptions& options = {}) {
   element(file, 0x0020, 0x000e, "UI", uid("1.2.3.4.5.6.8"), e);
   element(file, 0x0020, 0x0032, "DS", text("0\\0\\0"), e);
   element(file, 0x0020, 0x0037, "DS", text("1\\0\\0\\0\\1\\0"), e);
-  element(file, 0x0028, 0x0002, "US", us(1), e);
+  element(file, 0x0028, 0x0002, "US", us(options.samplesPerPixel), e);
   element(file, 0x0028, 0x0004, "CS", text("MONOCHROME2"), e);
   if (options.frameIncrementOnly) {
     Bytes pointer;
@@ -100,7 +103,7 @@ Bytes dicomSlice(const DicomOptions& options = {}) {
   element(file, 0x0028, 0x0011, "US", us(4), e);  // columns
   element(file, 0x0028, 0x0030, "DS", text("0.5\\0.5"), e);
   element(file, 0x0028, 0x0100, "US", us(16), e);
-  element(file, 0x0028, 0x0101, "US", us(16), e);
+  element(file, 0x0028, 0x0101, "US", us(options.bitsStored), e);
   element(file, 0x0028, 0x0102, "US", us(15), e);
   element(file, 0x0028, 0x0103, "US", us(0), e);
   Bytes pixels;
@@ -158,6 +161,26 @@ TEST(DicomStructure, TheDamageIsLocated) {
   EXPECT_EQ(pointer.verdict, DicomStructure::Verdict::Damaged);
   EXPECT_NE(pointer.problem.find("(0028,0008)"), std::string::npos) << pointer.problem;
   EXPECT_THROW(readVolume(written("frames.dcm", dicomSlice(frames))), InputError);
+}
+
+// Each of these made GDCM abort (found by fuzzing); they are refused before it reads them.
+TEST(DicomStructure, ImageAttributesGdcmAssertsOnAreRefused) {
+  auto expectDamaged = [](const DicomOptions& options, const std::string& mentions) {
+    const auto path = written("attributes.dcm", dicomSlice(options));
+    const DicomStructure structure = checkDicomStructure(path);
+    EXPECT_EQ(structure.verdict, DicomStructure::Verdict::Damaged) << mentions;
+    EXPECT_NE(structure.problem.find(mentions), std::string::npos) << structure.problem;
+    EXPECT_THROW(readVolume(path), InputError) << mentions;
+  };
+  DicomOptions samples;
+  samples.samplesPerPixel = 5;
+  expectDamaged(samples, "5 samples per pixel");
+  DicomOptions bits;
+  bits.bitsStored = 17;
+  expectDamaged(bits, "bits stored (17) exceed bits allocated (16)");
+  DicomOptions vr;
+  vr.metaUidVr = "QQ";
+  expectDamaged(vr, "no known value representation");
 }
 
 // Files that declare explicit VR and hold implicit VR exist; GDCM reads them, so must fathom.

@@ -19,12 +19,14 @@ void InputOptions::add(CLI::App& command) {
   command.add_option("--header-bytes", headerBytes, "raw: bytes to skip at the start");
   command.add_option("--channels", channels, "raw: interleaved channels per voxel")->check(CLI::PositiveNumber);
   command.add_option("--series", series, "DICOM folder with several series: the SeriesInstanceUID (or index) to read");
+  command.add_option("--level", level, "OME-Zarr: the pyramid level to read (0 = full resolution)")->check(CLI::NonNegativeNumber);
 }
 
 ReadOptions InputOptions::readOptions() const {
   ReadOptions options;
   options.format = format;
   options.series = series;
+  options.level = level;
   bool anyRaw = !dims.empty() || !type.empty();
   if (anyRaw) {
     if (dims.size() != 3 || type.empty())

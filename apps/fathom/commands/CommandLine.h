@@ -30,6 +30,7 @@ struct InputOptions {
   uint64_t headerBytes = 0;
   int channels = 1;
   std::string series;  // DICOM folders with several series
+  int level = 0;       // OME-Zarr pyramid level
 
   void add(CLI::App& command);
   ReadOptions readOptions() const;  // throws ParameterError on inconsistent raw options

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <fstream>
+#include <map>
 #include <optional>
 #include <vector>
 #include <string_view>
@@ -29,6 +30,14 @@ struct Encoding {
   bool explicitVr = true;
   bool littleEndian = true;
 };
+
+// Every value representation of PS3.5 6.2; GDCM asserts on others in the file meta information.
+bool isKnownVr(std::string_view vr) {
+  static constexpr std::string_view kKnown[] = {"AE", "AS", "AT", "CS", "DA", "DS", "DT", "FD", "FL", "IS", "LO",
+                                                "LT", "OB", "OD", "OF", "OL", "OV", "OW", "PN", "SH", "SL", "SQ",
+                                                "SS", "ST", "SV", "TM", "UC", "UI", "UL", "UN", "UR", "US", "UT", "UV"};
+  return std::find(std::begin(kKnown), std::end(kKnown), vr) != std::end(kKnown);
+}
 
 // Values that carry a 4-byte length after two reserved bytes in explicit VR (PS3.5 7.1.2).
 bool hasLongLength(std::string_view vr) {
@@ -66,7 +75,7 @@ class ElementWalk {
   // Walks the data set in [at, end). Inside an item of undefined length it stops after the item
   // delimiter and returns the offset past it; otherwise it returns `end`.
   uint64_t dataSet(uint64_t at, uint64_t end, Encoding encoding, bool inUndefinedItem, int depth) {
-    if (depth == 0) topLevel_.clear();
+    if (depth == 0) topLevel_.clear(), recorded_.clear();
     if (depth > kDeepestNesting) throw Damage{"sequences nested more than " + std::to_string(kDeepestNesting) + " deep"};
     while (at < end) {
       const auto head = bytesAt<8>(at, "a data element");
@@ -92,9 +101,9 @@ class ElementWalk {
     uint32_t length = 0;
     if (encoding.explicitVr) {
       vr = std::string(reinterpret_cast<const char*>(head.data()) + 4, 2);
-      if (!(vr[0] >= 'A' && vr[0] <= 'Z' && vr[1] >= 'A' && vr[1] <= 'Z'))
+      if (!isKnownVr(vr))
         throw Damage{"data element " + tagText(group, element) + " at byte " + std::to_string(at) +
-                     " has no value representation (explicit VR expected)"};
+                     " has no known value representation (explicit VR expected)"};
       if (hasLongLength(vr)) {
         const auto longLength = bytesAt<4>(at + 8, "a data element's length");
         length = u32(longLength.data(), encoding.littleEndian);
@@ -120,6 +129,15 @@ class ElementWalk {
                    std::to_string(length) + " bytes, " + std::to_string(valueAt > end ? 0 : end - valueAt) +
                    " remain (truncated file?)"};
     if (vr == "SQ") sequence(valueAt, valueAt + length, encoding, depth + 1, false);
+    if (depth == 0 && length <= 64 && isWatched(group, element)) {
+      Recorded& recorded = recorded_[uint32_t(group) << 16 | element];
+      recorded.vr = vr;
+      recorded.value.resize(length);
+      file_.clear();
+      file_.seekg(std::streamoff(valueAt));
+      file_.read(recorded.value.data(), std::streamsize(length));
+      recorded.littleEndian = encoding.littleEndian;
+    }
     return valueAt + length;
   }
 
@@ -192,15 +210,54 @@ class ElementWalk {
 
   // GDCM reads Number of Frames unchecked wherever a Frame Increment Pointer is present, and
   // aborts when it is missing.
+  // Found by fuzzing: GDCM asserts on image pixel attributes it cannot use instead of failing
+  // the read -- the checks here refuse those files first.
   void checkFrames() const {
     auto has = [&](uint32_t tag) { return std::find(topLevel_.begin(), topLevel_.end(), tag) != topLevel_.end(); };
     if (has(0x00280009) && !has(0x00280008))
       throw Damage{"a Frame Increment Pointer (0028,0009) without Number of Frames (0028,0008)"};
+    for (const auto& [tag, recorded] : recorded_) {
+      const uint16_t group = uint16_t(tag >> 16), element = uint16_t(tag);
+      if (group != 0x0028) continue;
+      if (!recorded.vr.empty() && recorded.vr != "US")
+        throw Damage{"data element " + tagText(group, element) + " has VR " + recorded.vr + ", DICOM says US"};
+      if (recorded.value.size() != 2)
+        throw Damage{"data element " + tagText(group, element) + " holds " + std::to_string(recorded.value.size()) +
+                     " bytes, not one unsigned short"};
+    }
+    auto number = [&](uint32_t tag) -> std::optional<uint16_t> {
+      auto found = recorded_.find(tag);
+      if (found == recorded_.end()) return std::nullopt;
+      return u16(reinterpret_cast<const uint8_t*>(found->second.value.data()), found->second.littleEndian);
+    };
+    if (auto samples = number(0x00280002); samples && (*samples < 1 || *samples > 4))
+      throw Damage{std::to_string(*samples) + " samples per pixel (0028,0002); DICOM allows 1 to 4"};
+    auto allocated = number(0x00280100), stored = number(0x00280101);
+    if (stored && !allocated) throw Damage{"bits stored (0028,0101) without bits allocated (0028,0100)"};
+    if (allocated && stored && *stored > *allocated)
+      throw Damage{"bits stored (" + std::to_string(*stored) + ") exceed bits allocated (" + std::to_string(*allocated) + ")"};
+    if (auto code = recorded_.find(0x00080010); code != recorded_.end()) {
+      std::string text = code->second.value;
+      while (!text.empty() && (text.back() == ' ' || text.back() == '\0')) text.pop_back();
+      if (text != "ACR-NEMA 1.0" && text != "ACR-NEMA 2.0")
+        throw Damage{"recognition code (0008,0010) \"" + text + "\" names no ACR-NEMA version"};
+    }
+  }
+
+  static bool isWatched(uint16_t group, uint16_t element) {
+    if (group == 0x0008 && element == 0x0010) return true;  // ACR-NEMA recognition code
+    return group == 0x0028 && (element == 0x0002 || element == 0x0010 || element == 0x0011 || element == 0x0100 ||
+                               element == 0x0101 || element == 0x0102 || element == 0x0103);
   }
 
  private:
   std::ifstream& file_;
   std::vector<uint32_t> topLevel_;  // tags of the outermost data set, in file order
+  struct Recorded {
+    std::string vr, value;
+    bool littleEndian = true;
+  };
+  std::map<uint32_t, Recorded> recorded_;  // the values checkFrames looks at
   uint64_t size_;
 };
 

@@ -9,6 +9,7 @@
 #include "fathom/io/MetaImageReader.h"
 #include "fathom/io/NiftiReader.h"
 #include "fathom/io/NrrdReader.h"
+#include "fathom/io/OmeZarrReader.h"
 #include "fathom/io/RawReader.h"
 #include "fathom/io/SlcReader.h"
 #include "fathom/io/TiffReader.h"
@@ -138,6 +139,15 @@ const std::vector<FormatInfo>& table() {
          return readDicomSeries(files, name, options.series);
        },
        .keeps = {.spacing = true, .origin = true, .orientation = true, .channels = true, .unit = true}},
+      {.name = "ome-zarr",
+       .title = "OME-Zarr",
+       .description = "OME-NGFF v0.4 on Zarr v2: a folder with .zgroup/.zattrs/.zarray holding a multiscale image "
+                      "(bioformats2raw layout too); --level picks the pyramid level",
+       .extensions = {".zarr", ".ome.zarr"},
+       .read = readOmeZarr,
+       .isStore = isZarrStore,
+       .keeps = {.spacing = true, .origin = true, .channels = true, .unit = true,
+                 .displayRange = "omero channel window read"}},
       {.name = "tiff",
        .title = "TIFF",
        .description = "TIFF and BigTIFF through libtiff: page stacks, ImageJ and OME hyperstacks, slice folders and globs",

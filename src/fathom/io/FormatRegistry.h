@@ -39,6 +39,9 @@ struct FormatInfo {
   // without a preamble), the reader's message about the header is more useful than "unknown".
   bool trustExtension = false;
   Volume (*read)(const std::filesystem::path& path, const ReadOptions& options) = nullptr;
+  // For a format stored as a folder (a Zarr store): true when `folder` is one; `read` then gets
+  // the folder. nullptr for formats of files.
+  bool (*isStore)(const std::filesystem::path& folder) = nullptr;
   // Reads a folder's or a glob's files as one volume, picking its own files among them; nullptr
   // when the format is one file per volume.
   Volume (*readSeries)(const std::vector<std::filesystem::path>& files, const std::string& name,

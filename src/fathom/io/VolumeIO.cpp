@@ -123,7 +123,12 @@ void checkGeometry(const Volume& volume, const std::string& source) {
 
 Volume readAny(const std::filesystem::path& path, const ReadOptions& options) {
   std::error_code error;
-  if (std::filesystem::is_directory(path, error)) return readMany(listFiles(path, ""), path.string(), options);
+  if (std::filesystem::is_directory(path, error)) {
+    for (const FormatInfo& format : allFormats())
+      if (format.isStore && (options.format.empty() || options.format == format.name) && format.isStore(path))
+        return format.read(path, options);
+    return readMany(listFiles(path, ""), path.string(), options);
+  }
   if (!std::filesystem::exists(path, error) && hasWildcard(path.filename().string())) {
     auto folder = path.parent_path().empty() ? std::filesystem::path(".") : path.parent_path();
     auto files = listFiles(folder, path.filename().string());

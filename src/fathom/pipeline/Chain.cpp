@@ -89,7 +89,7 @@ ControlPoints parsePoints(const std::string& text, const std::string& context) {
     nlohmann::json parsed;
     try {
       parsed = nlohmann::json::parse(text);
-    } catch (const nlohmann::json::parse_error&) {
+    } catch (const nlohmann::json::exception&) {  // syntax, and numbers beyond double (1e400)
       throw ParameterError(context + ": '" + text + "' is not a list like [[0,0],[100,1]]");
     }
     if (!parsed.is_array()) throw ParameterError(context + ": expected a list like [[0,0],[100,1]]");
