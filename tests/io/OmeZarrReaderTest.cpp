@@ -111,6 +111,129 @@ TEST(OmeZarrReader, ReadsACoarserLevelInFortranOrderAndBigEndian) {
   EXPECT_THROW(readVolume(handWrittenStore(), options), ParameterError);
 }
 
+// Zarr v3 by hand: CRC-32C computed bit by bit here (the reader uses a table), checked against
+// the standard's check value first.
+uint32_t crc32cBitwise(const std::vector<uint8_t>& bytes) {
+  uint32_t crc = 0xffffffffu;
+  for (uint8_t byte : bytes) {
+    crc ^= byte;
+    for (int bit = 0; bit < 8; ++bit) crc = (crc >> 1) ^ (0x82f63b78u & (0u - (crc & 1)));
+  }
+  return ~crc;
+}
+void append32(std::vector<uint8_t>& out, uint32_t value) {
+  for (int shift = 0; shift < 32; shift += 8) out.push_back(uint8_t(value >> shift));
+}
+void append64(std::vector<uint8_t>& out, uint64_t value) {
+  for (int shift = 0; shift < 64; shift += 8) out.push_back(uint8_t(value >> shift));
+}
+
+// 1 channel of 4 (z) x 6 (y) x 8 (x), dimension order c, z, y, x.
+std::string v3Group(const std::string& dataType) {
+  return R"({"zarr_format": 3, "node_type": "group", "attributes": {"ome": {"version": "0.5", "multiscales": [{
+    "axes": [{"name": "c", "type": "channel"}, {"name": "z", "type": "space", "unit": "micrometer"},
+             {"name": "y", "type": "space", "unit": "micrometer"}, {"name": "x", "type": "space", "unit": "micrometer"}],
+    "datasets": [{"path": "0", "coordinateTransformations": [{"type": "scale", "scale": [1, 3, 1, 1]}]}]}]}}})" +
+         std::string(dataType.empty() ? "" : "");
+}
+
+// Transposed (stored x, y, z, c), big-endian int32, gzip, default chunk keys, chunks 1 x 2 x 3 x 8,
+// the chunk at z 2..3, y 3..5 missing (fill value -5).
+fs::path transposedV3Store() {
+  const fs::path store = test::temporaryDirectory("zarr-v3-transposed") / "image.ome.zarr";
+  fs::create_directories(store / "0");
+  test::writeText(store / "zarr.json", v3Group("int32"));
+  test::writeText(store / "0" / "zarr.json", R"({"zarr_format": 3, "node_type": "array", "shape": [1, 4, 6, 8],
+    "data_type": "int32", "chunk_grid": {"name": "regular", "configuration": {"chunk_shape": [1, 2, 3, 8]}},
+    "chunk_key_encoding": {"name": "default", "configuration": {"separator": "/"}}, "fill_value": -5,
+    "codecs": [{"name": "transpose", "configuration": {"order": [3, 2, 1, 0]}},
+               {"name": "bytes", "configuration": {"endian": "big"}}, {"name": "gzip", "configuration": {"level": 1}}],
+    "dimension_names": ["c", "z", "y", "x"]})");
+  for (int64_t cz = 0; cz < 2; ++cz)
+    for (int64_t cy = 0; cy < 2; ++cy) {
+      if (cz == 1 && cy == 1) continue;
+      std::vector<uint8_t> bytes;
+      for (int64_t x = 0; x < 8; ++x)  // stored axis order x, y, z, c: c varies fastest
+        for (int64_t y = 0; y < 3; ++y)
+          for (int64_t z = 0; z < 2; ++z) {
+            const auto value = int32_t(valueAt(0, cz * 2 + z, cy * 3 + y, x)) - 400;
+            for (int shift = 24; shift >= 0; shift -= 8) bytes.push_back(uint8_t(uint32_t(value) >> shift));
+          }
+      writeChunk(store / "0" / "c" / "0" / std::to_string(cz) / std::to_string(cy) / "0", gzipBytes(bytes, "chunk", 1));
+    }
+  return store;
+}
+
+// Sharded: shards 1 x 4 x 6 x 8 (the whole image) of inner chunks 1 x 2 x 3 x 4, each inner
+// chunk little-endian uint16 with a crc32c, the index (with its own crc32c) at the end; the inner
+// chunk at z 0..1, y 3..5, x 4..7 is empty (fill value 7).
+fs::path shardedV3Store(bool damageChecksum = false) {
+  const fs::path store = test::temporaryDirectory("zarr-v3-sharded") / "image.ome.zarr";
+  fs::create_directories(store / "0");
+  test::writeText(store / "zarr.json", v3Group("uint16"));
+  test::writeText(store / "0" / "zarr.json", R"({"zarr_format": 3, "node_type": "array", "shape": [1, 4, 6, 8],
+    "data_type": "uint16", "chunk_grid": {"name": "regular", "configuration": {"chunk_shape": [1, 4, 6, 8]}},
+    "chunk_key_encoding": {"name": "default"}, "fill_value": 7,
+    "codecs": [{"name": "sharding_indexed", "configuration": {"chunk_shape": [1, 2, 3, 4],
+      "codecs": [{"name": "bytes", "configuration": {"endian": "little"}}, {"name": "crc32c"}],
+      "index_codecs": [{"name": "bytes", "configuration": {"endian": "little"}}, {"name": "crc32c"}],
+      "index_location": "end"}}]})");
+  std::vector<uint8_t> shard, index;
+  for (int64_t iz = 0; iz < 2; ++iz)
+    for (int64_t iy = 0; iy < 2; ++iy)
+      for (int64_t ix = 0; ix < 2; ++ix) {
+        if (iz == 0 && iy == 1 && ix == 1) {
+          append64(index, ~uint64_t(0)), append64(index, ~uint64_t(0));
+          continue;
+        }
+        std::vector<uint8_t> inner;
+        for (int64_t z = 0; z < 2; ++z)
+          for (int64_t y = 0; y < 3; ++y)
+            for (int64_t x = 0; x < 4; ++x) {
+              const auto value = uint16_t(valueAt(0, iz * 2 + z, iy * 3 + y, ix * 4 + x));
+              inner.push_back(uint8_t(value)), inner.push_back(uint8_t(value >> 8));
+            }
+        append32(inner, crc32cBitwise(inner) ^ (damageChecksum && iz == 1 ? 1u : 0u));
+        append64(index, shard.size()), append64(index, inner.size());
+        shard.insert(shard.end(), inner.begin(), inner.end());
+      }
+  append32(index, crc32cBitwise(index));
+  shard.insert(shard.end(), index.begin(), index.end());
+  writeChunk(store / "0" / "c" / "0" / "0" / "0" / "0", shard);
+  return store;
+}
+
+TEST(OmeZarrReader, ReadsZarrV3TransposedBigEndianWithMissingChunks) {
+  Volume volume = readVolume(transposedV3Store());
+  ASSERT_EQ(volume.dims(), (Index3{8, 6, 4}));
+  for (int64_t z = 0; z < 4; ++z)
+    for (int64_t y = 0; y < 6; ++y)
+      for (int64_t x = 0; x < 8; ++x) {
+        const bool missing = z >= 2 && y >= 3;
+        ASSERT_EQ(volume.at(x, y, z), missing ? -5.0f : valueAt(0, z, y, x) - 400) << z << " " << y << " " << x;
+      }
+  EXPECT_EQ(volume.grid().spacing.z, 3.0);
+  EXPECT_EQ(volume.grid().unit, "µm");
+}
+
+TEST(OmeZarrReader, ReadsZarrV3ShardsAndVerifiesTheirChecksums) {
+  ASSERT_EQ(crc32cBitwise({'1', '2', '3', '4', '5', '6', '7', '8', '9'}), 0xe3069283u);  // RFC 3720's check value
+  Volume volume = readVolume(shardedV3Store());
+  ASSERT_EQ(volume.dims(), (Index3{8, 6, 4}));
+  for (int64_t z = 0; z < 4; ++z)
+    for (int64_t y = 0; y < 6; ++y)
+      for (int64_t x = 0; x < 8; ++x) {
+        const bool empty = z < 2 && y >= 3 && x >= 4;
+        ASSERT_EQ(volume.at(x, y, z), empty ? 7.0f : valueAt(0, z, y, x)) << z << " " << y << " " << x;
+      }
+  try {
+    readVolume(shardedV3Store(true));
+    ADD_FAILURE() << "a damaged inner chunk was read";
+  } catch (const InputError& error) {
+    EXPECT_NE(std::string(error.what()).find("crc32c checksum does not match"), std::string::npos) << error.what();
+  }
+}
+
 TEST(OmeZarrReader, DamageIsRefusedNamingTheFile) {
   auto expectRefused = [](const fs::path& store, const std::string& named) {
     try {

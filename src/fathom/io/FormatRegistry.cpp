@@ -141,7 +141,7 @@ const std::vector<FormatInfo>& table() {
        .keeps = {.spacing = true, .origin = true, .orientation = true, .channels = true, .unit = true}},
       {.name = "ome-zarr",
        .title = "OME-Zarr",
-       .description = "OME-NGFF v0.4 on Zarr v2: a folder with .zgroup/.zattrs/.zarray holding a multiscale image "
+       .description = "OME-NGFF v0.4 on Zarr v2 and v0.5 on Zarr v3: a folder with .zgroup/.zattrs or zarr.json holding a multiscale image "
                       "(bioformats2raw layout too); --level picks the pyramid level",
        .extensions = {".zarr", ".ome.zarr"},
        .read = readOmeZarr,

@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <array>
+#include <memory>
+#include <span>
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -16,6 +18,7 @@
 #include "fathom/core/Parallel.h"
 #include "fathom/io/Compression.h"
 #include "fathom/io/FileBytes.h"
+#include "fathom/io/HeaderText.h"
 #include "fathom/io/VoxelDecoding.h"
 #include "fathom/volume/DisplayRange.h"
 
@@ -51,119 +54,370 @@ T field(const json& object, const char* key, const fs::path& file) {
 }
 
 struct DataType {
-  VoxelType type = VoxelType::U8;
-  bool bigEndian = false;
+  VoxelType type = VoxelType::U8;  // the type reported as stored; 64-bit integers as F64
+  size_t bytes = 1;
+  bool integer64 = false, signedInteger = false;
 };
 
-// NumPy's type strings as Zarr v2 writes them: "<u2", "|u1", ">f4".
-DataType parseDataType(const std::string& text, const fs::path& file) {
-  if (text.size() < 3 || (text[0] != '<' && text[0] != '>' && text[0] != '|'))
-    throw UnsupportedError(file.string() + ": data type \"" + text + "\" (expected e.g. \"<u2\")");
-  DataType result;
-  result.bigEndian = text[0] == '>';
-  const std::string kind = text.substr(1);
-  static const std::pair<const char*, VoxelType> kTypes[] = {{"u1", VoxelType::U8},  {"i1", VoxelType::I8},
-                                                             {"u2", VoxelType::U16}, {"i2", VoxelType::I16},
-                                                             {"u4", VoxelType::U32}, {"i4", VoxelType::I32},
-                                                             {"f4", VoxelType::F32}, {"f8", VoxelType::F64},
-                                                             {"b1", VoxelType::U8}};
-  for (const auto& [name, type] : kTypes)
-    if (kind == name) {
-      result.type = type;
-      return result;
-    }
-  throw UnsupportedError(file.string() + ": data type \"" + text + "\" is not read (u1-u4, i1-i4, f4, f8, b1)");
+// NumPy's type strings as Zarr v2 writes them ("<u2", "|u1", ">f4"); the byte order goes to the
+// codec chain.
+DataType parseV2DataType(const std::string& text, bool& bigEndian, const fs::path& file) {
+  struct Known {
+    const char* code;
+    VoxelType type;
+    size_t bytes;
+    bool integer64, signedInteger;
+  };
+  static const Known kKnown[] = {{"u1", VoxelType::U8, 1, false, false},  {"b1", VoxelType::U8, 1, false, false},
+                                 {"i1", VoxelType::I8, 1, false, false},  {"u2", VoxelType::U16, 2, false, false},
+                                 {"i2", VoxelType::I16, 2, false, false}, {"u4", VoxelType::U32, 4, false, false},
+                                 {"i4", VoxelType::I32, 4, false, false}, {"u8", VoxelType::F64, 8, true, false},
+                                 {"i8", VoxelType::F64, 8, true, true},   {"f4", VoxelType::F32, 4, false, false},
+                                 {"f8", VoxelType::F64, 8, false, false}};
+  if (text.size() == 3 && (text[0] == '<' || text[0] == '>' || text[0] == '|'))
+    for (const Known& known : kKnown)
+      if (text.substr(1) == known.code) {
+        bigEndian = text[0] == '>';
+        return {known.type, known.bytes, known.integer64, known.signedInteger};
+      }
+  throw UnsupportedError(file.string() + ": data type \"" + printableExcerpt(text) +
+                         "\" is not read (u1-u8, i1-i8, f4, f8, b1, e.g. \"<u2\")");
 }
 
-enum class Codec { None, Zlib, Gzip, Blosc, Zstd };
+// Zarr v3's data_type names.
+DataType parseV3DataType(const std::string& name, const fs::path& file) {
+  static const std::pair<const char*, const char*> kCodes[] = {{"bool", "b1"},    {"uint8", "u1"},  {"int8", "i1"},
+                                                               {"uint16", "u2"},  {"int16", "i2"},  {"uint32", "u4"},
+                                                               {"int32", "i4"},   {"uint64", "u8"}, {"int64", "i8"},
+                                                               {"float32", "f4"}, {"float64", "f8"}};
+  for (const auto& [typeName, code] : kCodes)
+    if (name == typeName) {
+      bool ignored = false;
+      return parseV2DataType(std::string("<") + code, ignored, file);
+    }
+  throw UnsupportedError(file.string() + ": data_type \"" + name + "\" is not read");
+}
+
+void toFloats(const DataType& type, const uint8_t* bytes, size_t count, bool bigEndian, float* out) {
+  if (!type.integer64) {
+    convertToFloat(type.type, bytes, count, bigEndian, out);
+    return;
+  }
+  for (size_t index = 0; index < count; ++index) {
+    uint64_t value = 0;
+    for (size_t byte = 0; byte < 8; ++byte) {
+      const uint64_t part = bytes[index * 8 + (bigEndian ? 7 - byte : byte)];
+      value |= part << (8 * byte);
+    }
+    out[index] = type.signedInteger ? float(int64_t(value)) : float(value);
+  }
+}
+
+// CRC-32C (Castagnoli), the checksum Zarr v3's crc32c codec appends; a table built once per call
+// is cheap next to reading a chunk.
+uint32_t crc32c(std::span<const uint8_t> bytes) {
+  std::array<uint32_t, 256> table{};
+  for (uint32_t entry = 0; entry < 256; ++entry) {
+    uint32_t value = entry;
+    for (int bit = 0; bit < 8; ++bit) value = value & 1 ? (value >> 1) ^ 0x82f63b78u : value >> 1;
+    table[entry] = value;
+  }
+  uint32_t crc = 0xffffffffu;
+  for (uint8_t byte : bytes) crc = table[(crc ^ byte) & 0xff] ^ (crc >> 8);
+  return crc ^ 0xffffffffu;
+}
+
+// How a chunk's bytes become its values: bytes-to-bytes codecs (compression, checksums) undone in
+// reverse, then either the values (in the stored axis order and byte order) or, with sharding,
+// an index of inner chunks each with a chain of its own.
+struct CodecChain {
+  std::vector<int> order;               // stored axis i is array axis order[i] (transpose; F order)
+  bool bigEndian = false;
+  std::vector<std::string> bytesCodecs;  // in encoding order: "zlib", "gzip", "blosc", "zstd", "crc32c"
+  struct Sharding {
+    std::vector<int64_t> innerShape;
+    std::shared_ptr<CodecChain> inner;
+    bool indexAtStart = false, indexChecksum = false;
+  };
+  std::optional<Sharding> sharding;
+};
+
+int64_t product(const std::vector<int64_t>& extents) {
+  int64_t total = 1;
+  for (int64_t extent : extents) total *= extent;
+  return total;
+}
+
+std::vector<uint8_t> undoBytesCodecs(const CodecChain& chain, std::vector<uint8_t> bytes, uint64_t expected,
+                                     const std::string& name) {
+  // Shards and compressed data of unknown size are bounded by what the chunk can hold.
+  const uint64_t bound = expected + (uint64_t(1) << 20);
+  for (auto codec = chain.bytesCodecs.rbegin(); codec != chain.bytesCodecs.rend(); ++codec) {
+    if (*codec == "crc32c") {
+      if (bytes.size() < 4) throw InputError(name + ": chunk shorter than its crc32c checksum");
+      const size_t body = bytes.size() - 4;
+      const uint32_t stored = uint32_t(bytes[body]) | uint32_t(bytes[body + 1]) << 8 | uint32_t(bytes[body + 2]) << 16 |
+                              uint32_t(bytes[body + 3]) << 24;
+      if (crc32c({bytes.data(), body}) != stored) throw InputError(name + ": crc32c checksum does not match (damaged chunk)");
+      bytes.resize(body);
+    } else if (*codec == "zlib" || *codec == "gzip") {
+      bytes = inflateBytes(bytes, bound, false, name);
+    } else if (*codec == "blosc") {
+      size_t claimed = 0, compressed = 0, block = 0;
+      if (bytes.size() < BLOSC_MIN_HEADER_LENGTH) throw InputError(name + ": blosc chunk shorter than its header");
+      blosc_cbuffer_sizes(bytes.data(), &claimed, &compressed, &block);
+      if (claimed > bound || compressed > bytes.size()) throw InputError(name + ": blosc chunk claims " + std::to_string(claimed) + " bytes");
+      std::vector<uint8_t> out(claimed);
+      if (blosc_decompress_ctx(bytes.data(), out.data(), out.size(), 1) != int(claimed))
+        throw InputError(name + ": damaged blosc chunk");
+      bytes = std::move(out);
+    } else if (*codec == "zstd") {
+      const unsigned long long claimed = ZSTD_getFrameContentSize(bytes.data(), bytes.size());
+      if (claimed == ZSTD_CONTENTSIZE_ERROR) throw InputError(name + ": not a zstd frame");
+      const size_t capacity = claimed == ZSTD_CONTENTSIZE_UNKNOWN ? size_t(bound) : size_t(std::min<uint64_t>(claimed, bound));
+      std::vector<uint8_t> out(capacity);
+      const size_t produced = ZSTD_decompress(out.data(), out.size(), bytes.data(), bytes.size());
+      if (ZSTD_isError(produced)) throw InputError(name + ": damaged zstd chunk");
+      out.resize(produced);
+      bytes = std::move(out);
+    }
+  }
+  return bytes;
+}
+
+// The values of one chunk of `shape` (array axis order), C order, into `out`.
+void decodeChunk(const CodecChain& chain, std::vector<uint8_t> stored, const std::vector<int64_t>& shape,
+                 const DataType& type, double fill, const std::string& name, std::span<float> out) {
+  const int64_t count = product(shape);
+  const uint64_t valueBytes = uint64_t(count) * type.bytes;
+  std::vector<uint8_t> bytes = undoBytesCodecs(chain, std::move(stored), valueBytes, name);
+  const size_t axes = shape.size();
+  if (chain.sharding) {
+    const auto& sharding = *chain.sharding;
+    std::vector<int64_t> counts(axes);
+    for (size_t axis = 0; axis < axes; ++axis) counts[axis] = shape[axis] / sharding.innerShape[axis];
+    const uint64_t inner = uint64_t(product(counts));
+    const uint64_t indexBytes = inner * 16 + (sharding.indexChecksum ? 4 : 0);
+    if (bytes.size() < indexBytes) throw InputError(name + ": shard shorter than its index");
+    std::vector<uint8_t> index(bytes.begin() + std::ptrdiff_t(sharding.indexAtStart ? 0 : bytes.size() - indexBytes),
+                               bytes.begin() + std::ptrdiff_t(sharding.indexAtStart ? indexBytes : bytes.size()));
+    if (sharding.indexChecksum) {
+      CodecChain checksum;
+      checksum.bytesCodecs = {"crc32c"};
+      index = undoBytesCodecs(checksum, std::move(index), inner * 16, name + " (shard index)");
+    }
+    auto read64 = [&](size_t at) {
+      uint64_t value = 0;
+      for (size_t byte = 0; byte < 8; ++byte) value |= uint64_t(index[at + byte]) << (8 * byte);
+      return value;
+    };
+    const int64_t innerCount = product(sharding.innerShape);
+    std::vector<float> values(static_cast<size_t>(innerCount));
+    for (uint64_t cell = 0; cell < inner; ++cell) {
+      const uint64_t offset = read64(size_t(cell) * 16), length = read64(size_t(cell) * 16 + 8);
+      if (offset == ~uint64_t(0) && length == ~uint64_t(0)) {
+        std::fill(values.begin(), values.end(), float(fill));
+      } else {
+        if (offset > bytes.size() || length > bytes.size() - offset)
+          throw InputError(name + ": shard index points past the shard (inner chunk " + std::to_string(cell) + ")");
+        decodeChunk(*sharding.inner, std::vector<uint8_t>(bytes.begin() + std::ptrdiff_t(offset), bytes.begin() + std::ptrdiff_t(offset + length)),
+                    sharding.innerShape, type, fill, name, values);
+      }
+      // Place the inner chunk (C order within the shard's grid of inner chunks).
+      std::vector<int64_t> corner(axes);
+      uint64_t rest = cell;
+      for (size_t axis = axes; axis-- > 0;) corner[axis] = int64_t(rest % uint64_t(counts[axis])) * sharding.innerShape[axis], rest /= uint64_t(counts[axis]);
+      std::vector<int64_t> position(axes, 0);
+      for (int64_t element = 0; element < innerCount; ++element) {
+        int64_t target = 0;
+        for (size_t axis = 0; axis < axes; ++axis) target = target * shape[axis] + corner[axis] + position[axis];
+        out[size_t(target)] = values[size_t(element)];
+        for (size_t axis = axes; axis-- > 0;) {
+          if (++position[axis] < sharding.innerShape[axis]) break;
+          position[axis] = 0;
+        }
+      }
+    }
+    return;
+  }
+  if (bytes.size() != valueBytes)
+    throw InputError(name + ": chunk holds " + std::to_string(bytes.size()) + " bytes, expected " + std::to_string(valueBytes));
+  bool identity = true;
+  for (size_t axis = 0; axis < chain.order.size(); ++axis) identity &= chain.order[axis] == int(axis);
+  if (identity) {
+    toFloats(type, bytes.data(), size_t(count), chain.bigEndian, out.data());
+    return;
+  }
+  // Stored in the transposed axis order: stored axis i is array axis order[i].
+  std::vector<float> transposed(static_cast<size_t>(count));
+  toFloats(type, bytes.data(), size_t(count), chain.bigEndian, transposed.data());
+  std::vector<int64_t> arrayStride(axes);
+  for (size_t axis = axes, step = 1; axis-- > 0;) arrayStride[axis] = int64_t(step), step *= size_t(shape[axis]);
+  std::vector<int64_t> storedShape(axes), position(axes, 0);
+  for (size_t axis = 0; axis < axes; ++axis) storedShape[axis] = shape[size_t(chain.order[axis])];
+  for (int64_t element = 0; element < count; ++element) {
+    int64_t target = 0;
+    for (size_t axis = 0; axis < axes; ++axis) target += position[axis] * arrayStride[size_t(chain.order[axis])];
+    out[size_t(target)] = transposed[size_t(element)];
+    for (size_t axis = axes; axis-- > 0;) {
+      if (++position[axis] < storedShape[axis]) break;
+      position[axis] = 0;
+    }
+  }
+}
 
 struct ArrayMeta {
   fs::path folder;
-  std::vector<int64_t> shape, chunks;
+  std::vector<int64_t> shape, chunks;  // chunks: the cells of the stored grid (shards when sharded)
   DataType dataType;
-  Codec codec = Codec::None;
+  CodecChain chain;
   double fill = 0;
-  bool fortranOrder = false;
+  std::string keyPrefix;  // "c/" for Zarr v3's default key encoding
   char separator = '.';
+  std::vector<std::string> dimensionNames;  // Zarr v3, when given
 };
 
-ArrayMeta readArrayMeta(const fs::path& folder) {
-  const fs::path file = folder / ".zarray";
-  std::optional<json> meta = readJson(file);
-  if (!meta) throw InputError(folder.string() + ": no .zarray (not a Zarr v2 array)");
-  ArrayMeta array;
-  array.folder = folder;
-  if (field<int>(*meta, "zarr_format", file) != 2) throw UnsupportedError(file.string() + ": zarr_format other than 2");
-  array.shape = field<std::vector<int64_t>>(*meta, "shape", file);
-  array.chunks = field<std::vector<int64_t>>(*meta, "chunks", file);
+std::vector<int64_t> extents(const json& value, const char* what, const fs::path& file) {
+  try {
+    return value.get<std::vector<int64_t>>();
+  } catch (const json::exception&) {
+    throw InputError(file.string() + ": " + what + " must be a list of integers");
+  }
+}
+
+void checkShape(const ArrayMeta& array, const fs::path& file) {
   if (array.shape.empty() || array.shape.size() > 5 || array.chunks.size() != array.shape.size())
     throw InputError(file.string() + ": shape and chunks must have the same 1 to 5 axes");
   for (size_t axis = 0; axis < array.shape.size(); ++axis)
     if (array.shape[axis] < 1 || array.chunks[axis] < 1 || array.chunks[axis] > (int64_t(1) << 24) ||
         array.shape[axis] > (int64_t(1) << 40))
       throw InputError(file.string() + ": shape or chunk size out of range on axis " + std::to_string(axis));
-  array.dataType = parseDataType(field<std::string>(*meta, "dtype", file), file);
-  const json& compressor = (*meta)["compressor"];
+  if (uint64_t(product(array.chunks)) * array.dataType.bytes > (uint64_t(1) << 32))
+    throw InputError(file.string() + ": chunks of more than 4 GiB");
+}
+
+double fillValue(const json& fill) {
+  if (fill.is_number()) return fill.get<double>();
+  if (fill.is_boolean()) return fill.get<bool>() ? 1 : 0;
+  if (fill.is_string() && fill.get<std::string>() == "NaN") return NAN;
+  return 0;
+}
+
+ArrayMeta readV2ArrayMeta(const fs::path& folder, const json& meta, const fs::path& file) {
+  ArrayMeta array;
+  array.folder = folder;
+  array.shape = extents(meta.value("shape", json()), "shape", file);
+  array.chunks = extents(meta.value("chunks", json()), "chunks", file);
+  array.dataType = parseV2DataType(field<std::string>(meta, "dtype", file), array.chain.bigEndian, file);
+  checkShape(array, file);
+  const json& compressor = meta.contains("compressor") ? meta["compressor"] : json();
   if (!compressor.is_null()) {
     const std::string id = compressor.is_object() && compressor.contains("id") && compressor["id"].is_string()
                                ? compressor["id"].get<std::string>()
                                : "";
-    if (id == "zlib") array.codec = Codec::Zlib;
-    else if (id == "gzip") array.codec = Codec::Gzip;
-    else if (id == "blosc") array.codec = Codec::Blosc;
-    else if (id == "zstd") array.codec = Codec::Zstd;
-    else throw UnsupportedError(file.string() + ": compressor \"" + id + "\" is not read (zlib, gzip, blosc, zstd)");
+    if (id != "zlib" && id != "gzip" && id != "blosc" && id != "zstd")
+      throw UnsupportedError(file.string() + ": compressor \"" + id + "\" is not read (zlib, gzip, blosc, zstd)");
+    array.chain.bytesCodecs = {id};
   }
-  if (meta->contains("filters") && !(*meta)["filters"].is_null() && !(*meta)["filters"].empty())
+  if (meta.contains("filters") && !meta["filters"].is_null() && !meta["filters"].empty())
     throw UnsupportedError(file.string() + ": filters are not read");
-  const json& fill = (*meta)["fill_value"];
-  if (fill.is_number()) array.fill = fill.get<double>();
-  else if (fill.is_string() && fill.get<std::string>() == "NaN") array.fill = NAN;
-  array.fortranOrder = meta->value("order", std::string("C")) == "F";
-  const std::string separator = meta->value("dimension_separator", std::string("."));
+  array.fill = fillValue(meta.contains("fill_value") ? meta["fill_value"] : json());
+  const size_t axes = array.shape.size();
+  for (size_t axis = 0; axis < axes; ++axis)
+    array.chain.order.push_back(meta.value("order", std::string("C")) == "F" ? int(axes - 1 - axis) : int(axis));
+  const std::string separator = meta.value("dimension_separator", std::string("."));
   if (separator != "." && separator != "/") throw InputError(file.string() + ": dimension_separator must be . or /");
   array.separator = separator[0];
   return array;
 }
 
-// The chunk's bytes decoded, exactly `expected` of them; an empty vector when the chunk is absent
-// (it is then all fill value).
-std::vector<uint8_t> decodeChunk(const ArrayMeta& array, const fs::path& path, uint64_t expected) {
-  std::error_code error;
-  if (!fs::is_regular_file(path, error)) return {};
-  const std::vector<uint8_t> stored = readFileBytes(path);
-  const std::string name = path.string();
-  std::vector<uint8_t> bytes;
-  switch (array.codec) {
-    case Codec::None: bytes = stored; break;
-    case Codec::Zlib:
-    case Codec::Gzip: bytes = inflateBytes(stored, expected, true, name); break;
-    case Codec::Blosc: {
-      size_t claimed = 0, compressed = 0, block = 0;
-      if (stored.size() < BLOSC_MIN_HEADER_LENGTH) throw InputError(name + ": blosc chunk shorter than its header");
-      blosc_cbuffer_sizes(stored.data(), &claimed, &compressed, &block);
-      if (claimed != expected || compressed > stored.size())
-        throw InputError(name + ": blosc chunk holds " + std::to_string(claimed) + " bytes, the array's chunks " +
-                         std::to_string(expected));
-      bytes.resize(expected);
-      if (blosc_decompress_ctx(stored.data(), bytes.data(), bytes.size(), 1) != int(expected))
-        throw InputError(name + ": damaged blosc chunk");
-      break;
-    }
-    case Codec::Zstd: {
-      const unsigned long long claimed = ZSTD_getFrameContentSize(stored.data(), stored.size());
-      if (claimed != ZSTD_CONTENTSIZE_UNKNOWN && claimed != expected)
-        throw InputError(name + ": zstd chunk holds " + std::to_string(claimed) + " bytes, the array's chunks " +
-                         std::to_string(expected));
-      bytes.resize(expected);
-      const size_t produced = ZSTD_decompress(bytes.data(), bytes.size(), stored.data(), stored.size());
-      if (ZSTD_isError(produced) || produced != expected) throw InputError(name + ": damaged zstd chunk");
-      break;
+// Zarr v3 codecs: array-to-array (transpose), then one array-to-bytes (bytes or
+// sharding_indexed), then bytes-to-bytes.
+CodecChain readV3Codecs(const json& codecs, size_t axes, const std::vector<int64_t>& chunkShape, const fs::path& file,
+                        int depth) {
+  if (!codecs.is_array()) throw InputError(file.string() + ": codecs must be a list");
+  if (depth > 4) throw InputError(file.string() + ": shards nested too deep");
+  CodecChain chain;
+  for (size_t axis = 0; axis < axes; ++axis) chain.order.push_back(int(axis));
+  bool sawArrayToBytes = false;
+  for (const json& codec : codecs) {
+    const std::string name = codec.is_object() ? codec.value("name", std::string()) : std::string();
+    const json configuration = codec.is_object() && codec.contains("configuration") ? codec["configuration"] : json::object();
+    if (name == "transpose") {
+      std::vector<int64_t> order = extents(configuration.value("order", json()), "transpose order", file);
+      std::vector<int64_t> sorted = order;
+      std::sort(sorted.begin(), sorted.end());
+      for (size_t axis = 0; axis < sorted.size(); ++axis)
+        if (sorted[axis] != int64_t(axis) || sorted.size() != axes)
+          throw InputError(file.string() + ": transpose order is not a permutation of the axes");
+      std::vector<int> composed(axes);
+      for (size_t axis = 0; axis < axes; ++axis) composed[axis] = chain.order[size_t(order[axis])];
+      chain.order = composed;
+    } else if (name == "bytes") {
+      chain.bigEndian = configuration.value("endian", std::string("little")) == "big";
+      sawArrayToBytes = true;
+    } else if (name == "sharding_indexed") {
+      CodecChain::Sharding sharding;
+      sharding.innerShape = extents(configuration.value("chunk_shape", json()), "sharding chunk_shape", file);
+      if (sharding.innerShape.size() != axes) throw InputError(file.string() + ": sharding chunk_shape has the wrong axes");
+      for (size_t axis = 0; axis < axes; ++axis)
+        if (sharding.innerShape[axis] < 1 || chunkShape[axis] % sharding.innerShape[axis] != 0)
+          throw InputError(file.string() + ": inner chunks do not divide the shard");
+      sharding.inner = std::make_shared<CodecChain>(
+          readV3Codecs(configuration.value("codecs", json::array()), axes, sharding.innerShape, file, depth + 1));
+      for (const json& indexCodec : configuration.value("index_codecs", json::array()))
+        if (indexCodec.is_object() && indexCodec.value("name", std::string()) == "crc32c") sharding.indexChecksum = true;
+      sharding.indexAtStart = configuration.value("index_location", std::string("end")) == "start";
+      chain.sharding = std::move(sharding);
+      sawArrayToBytes = true;
+    } else if (name == "gzip" || name == "zstd" || name == "blosc" || name == "crc32c") {
+      chain.bytesCodecs.push_back(name);
+    } else {
+      throw UnsupportedError(file.string() + ": codec \"" + name +
+                             "\" is not read (transpose, bytes, sharding_indexed, gzip, zstd, blosc, crc32c)");
     }
   }
-  if (bytes.size() != expected)
-    throw InputError(name + ": chunk holds " + std::to_string(bytes.size()) + " bytes, expected " + std::to_string(expected));
-  return bytes;
+  if (!sawArrayToBytes) throw InputError(file.string() + ": codecs without bytes or sharding_indexed");
+  if (chain.sharding) {
+    bool identity = true;
+    for (size_t axis = 0; axis < axes; ++axis) identity &= chain.order[axis] == int(axis);
+    if (!identity) throw UnsupportedError(file.string() + ": transpose before sharding is not read");
+  }
+  return chain;
+}
+
+ArrayMeta readV3ArrayMeta(const fs::path& folder, const json& meta, const fs::path& file) {
+  if (meta.value("node_type", std::string()) != "array") throw InputError(file.string() + ": not an array (node_type)");
+  ArrayMeta array;
+  array.folder = folder;
+  array.shape = extents(meta.value("shape", json()), "shape", file);
+  const json grid = meta.value("chunk_grid", json::object());
+  if (grid.value("name", std::string()) != "regular") throw UnsupportedError(file.string() + ": chunk grids other than regular");
+  array.chunks = extents(grid.value("configuration", json::object()).value("chunk_shape", json()), "chunk_shape", file);
+  array.dataType = parseV3DataType(field<std::string>(meta, "data_type", file), file);
+  checkShape(array, file);
+  array.chain = readV3Codecs(meta.value("codecs", json()), array.shape.size(), array.chunks, file, 0);
+  array.fill = fillValue(meta.contains("fill_value") ? meta["fill_value"] : json());
+  const json encoding = meta.value("chunk_key_encoding", json{{"name", "default"}});
+  const std::string encodingName = encoding.value("name", std::string("default"));
+  const json configuration = encoding.value("configuration", json::object());
+  const std::string separator = configuration.value("separator", std::string(encodingName == "v2" ? "." : "/"));
+  if (separator != "." && separator != "/") throw InputError(file.string() + ": chunk key separator must be . or /");
+  array.separator = separator[0];
+  if (encodingName == "default") array.keyPrefix = std::string("c") + array.separator;
+  else if (encodingName != "v2") throw UnsupportedError(file.string() + ": chunk_key_encoding \"" + encodingName + "\"");
+  if (meta.contains("dimension_names") && meta["dimension_names"].is_array())
+    for (const json& name : meta["dimension_names"]) array.dimensionNames.push_back(name.is_string() ? name.get<std::string>() : "");
+  return array;
+}
+
+ArrayMeta readArrayMeta(const fs::path& folder) {
+  if (std::optional<json> v3 = readJson(folder / "zarr.json")) return readV3ArrayMeta(folder, *v3, folder / "zarr.json");
+  const fs::path file = folder / ".zarray";
+  std::optional<json> meta = readJson(file);
+  if (!meta) throw InputError(folder.string() + ": no .zarray or zarr.json (not a Zarr array)");
+  if (meta->value("zarr_format", 0) != 2) throw UnsupportedError(file.string() + ": zarr_format other than 2");
+  return readV2ArrayMeta(folder, *meta, file);
 }
 
 struct Axes {
@@ -231,6 +485,21 @@ void applyTransforms(const json& transforms, std::vector<double>& scale, std::ve
 
 // The folder and attributes of the image: the store itself, or bioformats2raw's first series.
 std::pair<fs::path, json> findImage(const fs::path& store) {
+  // Zarr v3 (NGFF v0.5): the OME attributes sit under "ome" in the group's zarr.json.
+  if (std::optional<json> group = readJson(store / "zarr.json")) {
+    const json attributes = group->value("attributes", json::object());
+    if (attributes.contains("ome") && attributes["ome"].is_object()) {
+      const json& ome = attributes["ome"];
+      if (ome.contains("multiscales")) return {store, ome};
+      if (ome.contains("bioformats2raw.layout"))
+        if (std::optional<json> first = readJson(store / "0" / "zarr.json")) {
+          const json inner = first->value("attributes", json::object()).value("ome", json::object());
+          if (inner.contains("multiscales")) return {store / "0", inner};
+        }
+    }
+    if (group->value("node_type", std::string()) == "array") return {store, json::object()};
+    throw InputError((store / "zarr.json").string() + ": a Zarr group without OME multiscales (attributes.ome)");
+  }
   std::optional<json> attributes = readJson(store / ".zattrs");
   if (attributes && attributes->contains("multiscales")) return {store, *attributes};
   if (attributes && attributes->contains("bioformats2raw.layout")) {
@@ -246,13 +515,14 @@ std::pair<fs::path, json> findImage(const fs::path& store) {
 bool isZarrStore(const fs::path& folder) {
   std::error_code error;
   return fs::is_regular_file(folder / ".zgroup", error) || fs::is_regular_file(folder / ".zattrs", error) ||
-         fs::is_regular_file(folder / ".zarray", error);
+         fs::is_regular_file(folder / ".zarray", error) || fs::is_regular_file(folder / "zarr.json", error);
 }
 
 Volume readOmeZarr(const fs::path& store, const ReadOptions& options) {
   const std::string name = store.string();
   auto [imageFolder, attributes] = findImage(store);
-  const fs::path attributesFile = imageFolder / ".zattrs";
+  const fs::path attributesFile =
+      fs::is_regular_file(imageFolder / "zarr.json") ? imageFolder / "zarr.json" : imageFolder / ".zattrs";
   json multiscale = json::object();
   fs::path arrayFolder = imageFolder;
   int levels = 1;
@@ -260,7 +530,7 @@ Volume readOmeZarr(const fs::path& store, const ReadOptions& options) {
     if (!attributes["multiscales"].is_array() || attributes["multiscales"].empty() || !attributes["multiscales"][0].is_object())
       throw InputError(attributesFile.string() + ": multiscales must be a non-empty list");
     multiscale = attributes["multiscales"][0];
-    const json& datasets = multiscale["datasets"];
+    const json datasets = multiscale.value("datasets", json());
     if (!datasets.is_array() || datasets.empty()) throw InputError(attributesFile.string() + ": multiscales without datasets");
     levels = int(datasets.size());
     if (options.level < 0 || options.level >= levels)
@@ -274,7 +544,9 @@ Volume readOmeZarr(const fs::path& store, const ReadOptions& options) {
   }
   const ArrayMeta array = readArrayMeta(arrayFolder);
   const size_t axisCount = array.shape.size();
-  const Axes axes = readAxes(multiscale, axisCount, attributesFile);
+  json axesSource = multiscale;
+  if (!multiscale.contains("axes") && !array.dimensionNames.empty()) axesSource["axes"] = array.dimensionNames;
+  const Axes axes = readAxes(axesSource, axisCount, attributesFile);
 
   // Which array axis is x, y, z, c, t (-1: absent).
   auto axisOf = [&](const char* axisName) {
@@ -307,37 +579,32 @@ Volume readOmeZarr(const fs::path& store, const ReadOptions& options) {
 
   // Chunks are independent: each is read, decoded and copied into its part of the volume by one
   // task. Only chunks of the first time point are read.
-  const size_t itemBytes = bytesPerVoxel(array.dataType.type);
   std::vector<int64_t> chunkCounts(axisCount);
   int64_t chunkTotal = 1;
   for (size_t axis = 0; axis < axisCount; ++axis) {
     chunkCounts[axis] = axis == size_t(tAxis) ? 1 : (array.shape[axis] + array.chunks[axis] - 1) / array.chunks[axis];
     chunkTotal *= chunkCounts[axis];
   }
-  int64_t chunkVoxels = 1;
-  for (int64_t extent : array.chunks) chunkVoxels *= extent;
-  checkAllocation(uint64_t(chunkVoxels) * itemBytes * 2, name);
+  const int64_t chunkVoxels = product(array.chunks);
+  checkAllocation(uint64_t(chunkVoxels) * (array.dataType.bytes + 8), name);
   parallelFor(0, chunkTotal, 1, [&](int64_t begin, int64_t end) {
     std::vector<float> values(static_cast<size_t>(chunkVoxels));
     for (int64_t flat = begin; flat < end; ++flat) {
       std::vector<int64_t> chunk(axisCount);
       int64_t rest = flat;
       for (size_t axis = axisCount; axis-- > 0;) chunk[axis] = rest % chunkCounts[axis], rest /= chunkCounts[axis];
-      std::string key;
-      for (size_t axis = 0; axis < axisCount; ++axis) key += (axis ? std::string(1, array.separator) : "") + std::to_string(chunk[axis]);
-      const fs::path chunkPath = array.folder / key;
-      std::vector<uint8_t> bytes = decodeChunk(array, chunkPath, uint64_t(chunkVoxels) * itemBytes);
-      if (bytes.empty()) std::fill(values.begin(), values.end(), float(array.fill));
-      else convertToFloat(array.dataType.type, bytes.data(), size_t(chunkVoxels), array.dataType.bigEndian, values.data());
-      // Strides of the chunk's elements: C order (last axis fastest) or Fortran (first fastest).
-      std::vector<int64_t> stride(axisCount);
-      int64_t step = 1;
-      for (size_t i = 0; i < axisCount; ++i) {
-        const size_t axis = array.fortranOrder ? i : axisCount - 1 - i;
-        stride[axis] = step;
-        step *= array.chunks[axis];
+      std::string key = array.keyPrefix;
+      for (size_t axis = 0; axis < axisCount; ++axis) {
+        if (axis) key.push_back(array.separator);
+        key.append(std::to_string(chunk[axis]));
       }
-      // Walk the part of the chunk inside the array (edge chunks are padded).
+      const fs::path chunkPath = array.folder / key;
+      std::error_code error;
+      if (fs::is_regular_file(chunkPath, error))
+        decodeChunk(array.chain, readFileBytes(chunkPath), array.chunks, array.dataType, array.fill, chunkPath.string(), values);
+      else
+        std::fill(values.begin(), values.end(), float(array.fill));  // a missing chunk is all fill value
+      // Walk the part of the chunk inside the array (edge chunks are padded); values are C order.
       std::vector<int64_t> extent(axisCount), position(axisCount, 0);
       for (size_t axis = 0; axis < axisCount; ++axis)
         extent[axis] = axis == size_t(tAxis) ? 1
@@ -346,7 +613,7 @@ Volume readOmeZarr(const fs::path& store, const ReadOptions& options) {
         int64_t source = 0;
         int64_t index[5] = {0, 0, 0, 0, 0};
         for (size_t axis = 0; axis < axisCount; ++axis) {
-          source += position[axis] * stride[axis];
+          source = source * array.chunks[axis] + position[axis];
           index[axis] = chunk[axis] * array.chunks[axis] + position[axis];
         }
         const int64_t x = index[xAxis], y = index[yAxis], z = zAxis < 0 ? 0 : index[zAxis];
