@@ -30,6 +30,7 @@ int main(int argc, char** argv) {
   app::addOpsCommand(app, action);
   app::addFormatsCommand(app, action);
   app::addApplyCommand(app, action);
+  app::addConvertCommand(app, action);
   app::addRenderCommand(app, action);
   app::addSliceCommand(app, action);
   app::addHistogramCommand(app, action);

@@ -14,6 +14,7 @@ void addInfoCommand(CLI::App& app, Action& action);
 void addOpsCommand(CLI::App& app, Action& action);
 void addFormatsCommand(CLI::App& app, Action& action);
 void addApplyCommand(CLI::App& app, Action& action);
+void addConvertCommand(CLI::App& app, Action& action);
 void addRenderCommand(CLI::App& app, Action& action);
 void addSliceCommand(CLI::App& app, Action& action);
 void addHistogramCommand(CLI::App& app, Action& action);

@@ -41,7 +41,7 @@ void removePartialFiles(const std::vector<std::filesystem::path>& folders) {
   for (const auto& folder : folders) {
     std::error_code error;
     for (std::filesystem::directory_iterator entry(folder, error), end; !error && entry != end; entry.increment(error))
-      if (entry->path().filename().string().starts_with(prefix)) std::filesystem::remove(entry->path(), error);
+      if (entry->path().filename().string().starts_with(prefix)) std::filesystem::remove_all(entry->path(), error);
   }
 }
 

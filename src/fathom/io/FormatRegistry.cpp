@@ -10,6 +10,7 @@
 #include "fathom/io/NiftiReader.h"
 #include "fathom/io/NrrdReader.h"
 #include "fathom/io/OmeZarrReader.h"
+#include "fathom/io/OmeZarrWriter.h"
 #include "fathom/io/RawReader.h"
 #include "fathom/io/SlcReader.h"
 #include "fathom/io/TiffReader.h"
@@ -146,6 +147,11 @@ const std::vector<FormatInfo>& table() {
        .extensions = {".zarr", ".ome.zarr"},
        .read = readOmeZarr,
        .isStore = isZarrStore,
+       .write = [](const Volume& volume, const Path& temporary, const Path& target, const WriteOptions& options) {
+         writeOmeZarr(volume, temporary, target, options);
+       },
+       .writeExtensions = {".zarr", ".ome.zarr"},
+       .compression = "chunks with --codec blosc (default), zstd, gzip or none; --compress fast or best sets the level",
        .keeps = {.spacing = true, .origin = true, .channels = true, .unit = true,
                  .displayRange = "omero channel window read"}},
       {.name = "tiff",

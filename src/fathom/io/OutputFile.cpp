@@ -111,4 +111,43 @@ void writeAtomically(const std::filesystem::path& path, bool overwrite,
   }
 }
 
+void writeFolderAtomically(const std::filesystem::path& path, bool overwrite,
+                           const std::function<bool(const std::filesystem::path&)>& replaceable,
+                           const std::function<void(const std::filesystem::path&)>& write) {
+  std::error_code error;
+  const bool exists = std::filesystem::exists(std::filesystem::symlink_status(path, error));
+  if (exists) {
+    if (!overwrite) throw IoError(path.string() + ": exists (use --force to replace it)");
+    if (!std::filesystem::is_directory(std::filesystem::symlink_status(path, error)) || !replaceable(path))
+      throw IoError(path.string() + ": exists and is not a store of this format; fathom replaces only those");
+  }
+  auto parent = path.parent_path();
+  if (!parent.empty() && !std::filesystem::is_directory(parent, error))
+    throw IoError(path.string() + ": folder " + parent.string() + " does not exist");
+  const std::string stem = ".fathom-partial-" + std::to_string(getpid()) + "-" + std::to_string(std::random_device{}() % 100000) + "-";
+  auto temporary = path;
+  temporary.replace_filename(stem + path.filename().string());
+  try {
+    std::filesystem::create_directory(temporary);
+    write(temporary);
+    if (exists) {
+      auto old = path;
+      old.replace_filename(stem + "old-" + path.filename().string());
+      std::filesystem::rename(path, old);
+      std::filesystem::rename(temporary, path);
+      std::filesystem::remove_all(old, error);
+    } else {
+      if (std::filesystem::exists(path, error))
+        throw IoError(path.string() + ": appeared while writing (use --force to replace it)");
+      std::filesystem::rename(temporary, path);
+    }
+  } catch (const std::filesystem::filesystem_error& failure) {
+    std::filesystem::remove_all(temporary, error);
+    throw IoError(path.string() + ": " + failure.code().message());
+  } catch (...) {
+    std::filesystem::remove_all(temporary, error);
+    rethrowNaming(temporary, path);
+  }
+}
+
 }  // namespace fathom

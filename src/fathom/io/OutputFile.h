@@ -34,4 +34,12 @@ std::string systemReason(int error);
 void writeAtomically(const std::filesystem::path& path, bool overwrite,
                      const std::function<void(const std::filesystem::path& temporaryPath)>& write);
 
+// writeAtomically for outputs that are folders (a Zarr store): written into a hidden folder beside
+// `path`, then renamed into place. An existing folder is replaced only with `overwrite` and only
+// when `replaceable` says it is one of the kind being written (a Zarr store, never a folder of
+// the user's other files); the old one is removed only once the new one is in place.
+void writeFolderAtomically(const std::filesystem::path& path, bool overwrite,
+                           const std::function<bool(const std::filesystem::path&)>& replaceable,
+                           const std::function<void(const std::filesystem::path& temporaryFolder)>& write);
+
 }  // namespace fathom

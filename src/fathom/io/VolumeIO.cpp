@@ -156,9 +156,9 @@ void writeVolume(const Volume& volume, const std::filesystem::path& path, const 
                          "; formats: " + joined(writableFormats(), ", ") + ")");
   }
   if (volume.voxelCount() <= 0 || volume.channelCount() <= 0) throw ParameterError(path.string() + ": empty volume");
-  writeAtomically(path, options.overwrite, [&](const std::filesystem::path& temporary) {
-    format->write(volume, temporary, path, options);
-  });
+  auto write = [&](const std::filesystem::path& temporary) { format->write(volume, temporary, path, options); };
+  if (format->isStore) writeFolderAtomically(path, options.overwrite, format->isStore, write);
+  else writeAtomically(path, options.overwrite, write);
 }
 
 std::vector<std::string> readableFormats() {

@@ -39,6 +39,12 @@ struct WriteOptions {
   // seconds (7 s of 8 for a 256^3 volume); fast = level 1, best = level 9.
   enum class Compression { None, Fast, Best };
   Compression compression = Compression::None;
+  // Chunked pyramids (OME-Zarr): the chunk edge in voxels, the number of levels (0 = until the
+  // coarsest fits one chunk), and the chunk codec: "blosc" (LZ4, shuffled; zarr-python's
+  // default), "zstd", "gzip" or "none".
+  int chunkSize = 64;
+  int levels = 0;
+  std::string codec = "blosc";
 };
 
 void writeVolume(const Volume& volume, const std::filesystem::path& path, const WriteOptions& options = {});
