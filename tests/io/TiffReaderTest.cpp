@@ -100,6 +100,18 @@ INSTANTIATE_TEST_SUITE_P(Codecs, TiffCompressionTest,
                                            CompressionCase{"bigtiffdeflate", COMPRESSION_ADOBE_DEFLATE, true, true, true}),
                          [](const auto& info) { return std::string(info.param.name); });
 
+// Pages are reached by their directory's offset: TIFFSetDirectory walked the chain from the first
+// page for every page, so a stack of 200000 pages never finished loading. Each page here holds
+// its own number, so a page read from the wrong directory shows.
+TEST(TiffReader, ManyPagesEachReadFromItsOwnDirectory) {
+  auto folder = test::temporaryDirectory("tiff-many-pages");
+  Volume pages = test::makeVolume({3, 2, 4000}, [](int64_t x, int64_t, int64_t z) { return double(z * 4 + x); });
+  writeVolume(pages, folder / "pages.tif");
+  Volume read = readVolume(folder / "pages.tif");
+  ASSERT_EQ(read.dims(), pages.dims());
+  for (int64_t z = 0; z < 4000; ++z) ASSERT_EQ(read.at(2, 1, z), float(z * 4 + 2)) << z;
+}
+
 TEST(TiffReader, SignedAndFloatSamples) {
   auto folder = test::temporaryDirectory("tiff-types");
   TiffOptions options;

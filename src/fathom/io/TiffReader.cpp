@@ -185,13 +185,20 @@ bool isReducedImage(TIFF* tiff) {
   return TIFFGetField(tiff, TIFFTAG_SUBFILETYPE, &subfileType) && (subfileType & FILETYPE_REDUCEDIMAGE);
 }
 
-// Directory numbers of the full-resolution pages, at most `limit` of them.
-std::vector<tdir_t> mainPages(TiffHandle& handle, uint64_t limit) {
+struct PageEntry {
+  tdir_t number;    // for messages
+  uint64_t offset;  // where its directory is: TIFFSetSubDirectory goes there at once, where
+                    // TIFFSetDirectory walks the chain from the first page (quadratic: a stack of
+                    // 200000 pages never finished loading)
+};
+
+// The full-resolution pages, at most `limit` of them.
+std::vector<PageEntry> mainPages(TiffHandle& handle, uint64_t limit) {
   TIFF* tiff = handle.get();
-  std::vector<tdir_t> pages;
+  std::vector<PageEntry> pages;
   tdir_t directory = 0;
   do {
-    if (!isReducedImage(tiff)) pages.push_back(directory);
+    if (!isReducedImage(tiff)) pages.push_back({directory, TIFFCurrentDirOffset(tiff)});
     ++directory;
     if (pages.size() > limit) throw InputError(handle.name() + ": TIFF has more pages than fit in memory");
   } while (TIFFReadDirectory(tiff));
@@ -200,9 +207,9 @@ std::vector<tdir_t> mainPages(TiffHandle& handle, uint64_t limit) {
   return pages;
 }
 
-void setDirectory(TiffHandle& handle, tdir_t directory) {
-  if (!TIFFSetDirectory(handle.get(), directory))
-    throw InputError(handle.describeFailure("cannot read TIFF page " + std::to_string(directory)));
+void setDirectory(TiffHandle& handle, const PageEntry& page) {
+  if (!TIFFSetSubDirectory(handle.get(), page.offset))
+    throw InputError(handle.describeFailure("cannot read TIFF page " + std::to_string(page.number)));
 }
 
 double resolutionSpacing(TIFF* tiff, ttag_t tag) {
@@ -226,7 +233,7 @@ Volume decodeOpenTiff(TiffHandle& handle) {
   uint64_t pageBytes = uint64_t(first.width) * first.height * first.samplesPerPixel * sizeof(float);
   uint64_t available = availableMemoryBytes();
   uint64_t pageLimit = available ? std::max<uint64_t>(1, available / std::max<uint64_t>(pageBytes, 1)) : (1u << 24);
-  std::vector<tdir_t> pages = mainPages(handle, pageLimit);
+  std::vector<PageEntry> pages = mainPages(handle, pageLimit);
   if (pages.empty()) throw InputError(file + ": TIFF has no full-resolution page");
 
   TiffStackLayout layout = parseImageJDescription(description);
@@ -262,7 +269,7 @@ Volume decodeOpenTiff(TiffHandle& handle) {
   // kMaxCompressionRatio times (deflate's limit is about 1032:1).
   constexpr uint64_t kMaxCompressionRatio = 10000;
   uint64_t storedBytes = 0;
-  for (tdir_t directory : pages) {
+  for (const PageEntry& directory : pages) {
     setDirectory(handle, directory);
     storedBytes += pageStoredBytes(handle);
   }
