@@ -141,7 +141,8 @@ TEST(FormatRegistry, EntriesAreConsistent) {
   EXPECT_EQ(formatFromExtension("head.nii.gz"), findFormat("nifti"));
   EXPECT_EQ(formatFromExtension("cells.ome.tif"), findFormat("tiff"));
   EXPECT_EQ(formatFromExtension("a.nhdr"), findFormat("nrrd"));
-  EXPECT_EQ(writableFormats(), (std::vector<std::string>{"nrrd", "metaimage", "nifti", "tiff"}));
+  EXPECT_EQ(formatFromExtension("cells.ome.zarr"), findFormat("ome-zarr"));
+  EXPECT_EQ(writableFormats(), (std::vector<std::string>{"nrrd", "metaimage", "nifti", "ome-zarr", "tiff"}));
 }
 
 // A clear magic wins over the name; without one, a trusted extension still picks the reader,
