@@ -129,12 +129,11 @@ void append64(std::vector<uint8_t>& out, uint64_t value) {
 }
 
 // 1 channel of 4 (z) x 6 (y) x 8 (x), dimension order c, z, y, x.
-std::string v3Group(const std::string& dataType) {
+std::string v3Group() {
   return R"({"zarr_format": 3, "node_type": "group", "attributes": {"ome": {"version": "0.5", "multiscales": [{
     "axes": [{"name": "c", "type": "channel"}, {"name": "z", "type": "space", "unit": "micrometer"},
              {"name": "y", "type": "space", "unit": "micrometer"}, {"name": "x", "type": "space", "unit": "micrometer"}],
-    "datasets": [{"path": "0", "coordinateTransformations": [{"type": "scale", "scale": [1, 3, 1, 1]}]}]}]}}})" +
-         std::string(dataType.empty() ? "" : "");
+    "datasets": [{"path": "0", "coordinateTransformations": [{"type": "scale", "scale": [1, 3, 1, 1]}]}]}]}}})";
 }
 
 // Transposed (stored x, y, z, c), big-endian int32, gzip, default chunk keys, chunks 1 x 2 x 3 x 8,
@@ -142,7 +141,7 @@ std::string v3Group(const std::string& dataType) {
 fs::path transposedV3Store() {
   const fs::path store = test::temporaryDirectory("zarr-v3-transposed") / "image.ome.zarr";
   fs::create_directories(store / "0");
-  test::writeText(store / "zarr.json", v3Group("int32"));
+  test::writeText(store / "zarr.json", v3Group());
   test::writeText(store / "0" / "zarr.json", R"({"zarr_format": 3, "node_type": "array", "shape": [1, 4, 6, 8],
     "data_type": "int32", "chunk_grid": {"name": "regular", "configuration": {"chunk_shape": [1, 2, 3, 8]}},
     "chunk_key_encoding": {"name": "default", "configuration": {"separator": "/"}}, "fill_value": -5,
@@ -170,7 +169,7 @@ fs::path transposedV3Store() {
 fs::path shardedV3Store(bool damageChecksum = false) {
   const fs::path store = test::temporaryDirectory("zarr-v3-sharded") / "image.ome.zarr";
   fs::create_directories(store / "0");
-  test::writeText(store / "zarr.json", v3Group("uint16"));
+  test::writeText(store / "zarr.json", v3Group());
   test::writeText(store / "0" / "zarr.json", R"({"zarr_format": 3, "node_type": "array", "shape": [1, 4, 6, 8],
     "data_type": "uint16", "chunk_grid": {"name": "regular", "configuration": {"chunk_shape": [1, 4, 6, 8]}},
     "chunk_key_encoding": {"name": "default"}, "fill_value": 7,
@@ -259,6 +258,12 @@ TEST(OmeZarrReader, DamageIsRefusedNamingTheFile) {
   store = handWrittenStore();
   test::writeText(store / ".zattrs", "{\"multiscales\": [");
   expectRefused(store, ".zattrs");
+
+  // Values of another JSON type than the specification's are refused, not an internal error.
+  store = transposedV3Store();
+  test::writeText(store / "0" / "zarr.json", R"({"zarr_format": 3, "node_type": "array", "shape": [1, 4, 6, 8],
+    "data_type": "int32", "chunk_grid": "regular", "codecs": [{"name": "bytes"}]})");
+  expectRefused(store, "malformed Zarr metadata");
 }
 
 // zarr-python writes with its defaults (Blosc with LZ4 and shuffling) and with zstd and gzip;

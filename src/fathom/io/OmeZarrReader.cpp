@@ -518,7 +518,23 @@ bool isZarrStore(const fs::path& folder) {
          fs::is_regular_file(folder / ".zarray", error) || fs::is_regular_file(folder / "zarr.json", error);
 }
 
+namespace {
+
+Volume readStore(const fs::path& store, const ReadOptions& options);
+
+}  // namespace
+
 Volume readOmeZarr(const fs::path& store, const ReadOptions& options) {
+  try {
+    return readStore(store, options);
+  } catch (const json::exception& error) {  // a value of another type than the specification's
+    throw InputError(store.string() + ": malformed Zarr metadata (" + error.what() + ")");
+  }
+}
+
+namespace {
+
+Volume readStore(const fs::path& store, const ReadOptions& options) {
   const std::string name = store.string();
   auto [imageFolder, attributes] = findImage(store);
   const fs::path attributesFile =
@@ -655,5 +671,7 @@ Volume readOmeZarr(const fs::path& store, const ReadOptions& options) {
   }
   return volume;
 }
+
+}  // namespace
 
 }  // namespace fathom
