@@ -225,4 +225,17 @@ for name, text in [('gaussian', 'gaussian:sigma=1.5,physical=true'), ('median', 
                    ('unsharp', 'unsharp:k=0.7,size=5'), ('mut-unknown', 'gaussian:sgima=1'),
                    ('mut-range', 'median:size=1e300')]:
     put('fuzz_step', name + '.txt', text)
+
+# OME-Zarr metadata: the first character picks Zarr v2 (.zarray) or v3 (an array's zarr.json).
+zarr_seeds = {
+    'v2-raw.txt': '0{"zarr_format": 2, "shape": [2, 2, 4], "chunks": [2, 2, 4], "dtype": "<u2", "compressor": null, "fill_value": 0, "order": "C", "filters": null}',
+    'v2-slash-f.txt': '0{"zarr_format": 2, "shape": [2, 3, 5], "chunks": [2, 2, 4], "dtype": ">f4", "compressor": null, "fill_value": "NaN", "order": "F", "filters": null, "dimension_separator": "/"}',
+    'v2-zlib.txt': '0{"zarr_format": 2, "shape": [1, 1, 8], "chunks": [1, 1, 8], "dtype": "|u1", "compressor": {"id": "zlib", "level": 1}, "fill_value": 0}',
+    'v3-bytes.txt': '1{"zarr_format": 3, "node_type": "array", "shape": [2, 2, 4], "data_type": "uint16", "chunk_grid": {"name": "regular", "configuration": {"chunk_shape": [2, 2, 4]}}, "chunk_key_encoding": {"name": "default"}, "fill_value": 0, "codecs": [{"name": "bytes", "configuration": {"endian": "little"}}]}',
+    'v3-transpose.txt': '1{"zarr_format": 3, "node_type": "array", "shape": [2, 2, 4], "data_type": "int16", "chunk_grid": {"name": "regular", "configuration": {"chunk_shape": [2, 2, 4]}}, "fill_value": 7, "codecs": [{"name": "transpose", "configuration": {"order": [2, 1, 0]}}, {"name": "bytes", "configuration": {"endian": "big"}}, {"name": "crc32c"}]}',
+    'v3-shard.txt': '1{"zarr_format": 3, "node_type": "array", "shape": [2, 2, 4], "data_type": "uint8", "chunk_grid": {"name": "regular", "configuration": {"chunk_shape": [2, 2, 4]}}, "fill_value": 0, "codecs": [{"name": "sharding_indexed", "configuration": {"chunk_shape": [1, 1, 4], "codecs": [{"name": "bytes"}], "index_codecs": [{"name": "bytes"}, {"name": "crc32c"}], "index_location": "end"}}]}',
+    'mut-huge.txt': '0{"zarr_format": 2, "shape": [100000, 100000, 100000], "chunks": [1, 1, 1], "dtype": "<f8", "compressor": null, "fill_value": 0}',
+}
+for name, text in zarr_seeds.items():
+    put('fuzz_zarr', name, text)
 print('corpus written')
