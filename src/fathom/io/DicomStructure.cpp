@@ -212,7 +212,7 @@ class ElementWalk {
   // aborts when it is missing.
   // Found by fuzzing: GDCM asserts on image pixel attributes it cannot use instead of failing
   // the read -- the checks here refuse those files first.
-  void checkFrames() const {
+  void checkImageAttributes() const {
     auto has = [&](uint32_t tag) { return std::find(topLevel_.begin(), topLevel_.end(), tag) != topLevel_.end(); };
     if (has(0x00280009) && !has(0x00280008))
       throw Damage{"a Frame Increment Pointer (0028,0009) without Number of Frames (0028,0008)"};
@@ -257,7 +257,7 @@ class ElementWalk {
     std::string vr, value;
     bool littleEndian = true;
   };
-  std::map<uint32_t, Recorded> recorded_;  // the values checkFrames looks at
+  std::map<uint32_t, Recorded> recorded_;  // the values checkImageAttributes looks at
   uint64_t size_;
 };
 
@@ -308,7 +308,7 @@ DicomStructure checkDicomStructure(const std::filesystem::path& path) {
     for (const Encoding& encoding : encodings) {
       try {
         walk.dataSet(at, size, encoding, false, 0);
-        walk.checkFrames();
+        walk.checkImageAttributes();
         result.verdict = DicomStructure::Verdict::Sound;
         return result;
       } catch (const Damage& damage) {
