@@ -97,9 +97,7 @@ int runApply(const ApplyArgs& args) {
 
   WriteOptions writeOptions;
   writeOptions.overwrite = args.force;
-  writeOptions.compression = args.compress == "best"   ? WriteOptions::Compression::Best
-                             : args.compress == "fast" ? WriteOptions::Compression::Fast
-                                                       : WriteOptions::Compression::None;
+  writeOptions.compression = compressionFromFlag(args.compress);
   writeVolume(applied.output, args.output, writeOptions);
 
   if (args.stats) {

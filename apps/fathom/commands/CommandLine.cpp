@@ -42,6 +42,12 @@ ReadOptions InputOptions::readOptions() const {
   return options;
 }
 
+WriteOptions::Compression compressionFromFlag(const std::string& flag) {
+  if (flag == "best") return WriteOptions::Compression::Best;
+  if (flag == "fast") return WriteOptions::Compression::Fast;
+  return WriteOptions::Compression::None;
+}
+
 Volume InputOptions::read() const {
   Volume volume = readVolume(path, readOptions());
   if (auto repaired = volume.metadata.find("repaired"); repaired != volume.metadata.end())

@@ -39,4 +39,8 @@ struct InputOptions {
   Volume read() const;
 };
 
+// --compress none|fast|best (the commands check the choice) as the writers' compression.
+WriteOptions::Compression compressionFromFlag(const std::string& flag);
+
+
 }  // namespace fathom::app

@@ -42,9 +42,7 @@ int runConvert(const ConvertArgs& args) {
       throw ParameterError("--levels: '" + args.levels + "' is not auto or a number of levels from 1 to 16");
     }
   }
-  options.compression = args.compress == "best"   ? WriteOptions::Compression::Best
-                        : args.compress == "fast" ? WriteOptions::Compression::Fast
-                                                  : WriteOptions::Compression::None;
+  options.compression = compressionFromFlag(args.compress);
   removePartialFilesOnInterrupt(args.output);
   writeVolume(args.input.read(), args.output, options);
   return 0;

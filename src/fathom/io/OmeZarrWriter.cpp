@@ -163,9 +163,10 @@ void writeOmeZarr(const Volume& volume, const fs::path& folder, const fs::path& 
     throw ParameterError(shownAs.string() + ": chunk size " + std::to_string(options.chunkSize) + " (8 to 1024)");
   if (options.codec != "blosc" && options.codec != "zstd" && options.codec != "gzip" && options.codec != "none")
     throw ParameterError(shownAs.string() + ": codec '" + options.codec + "' (blosc, zstd, gzip or none)");
-  const int codecLevel = options.compression == WriteOptions::Compression::Best
-                             ? (options.codec == "zstd" ? 19 : 9)
-                             : options.compression == WriteOptions::Compression::Fast ? 1 : (options.codec == "gzip" ? 5 : 5);
+  // Level 5 unless asked: zarr-python's default for blosc, a middle ground for the others.
+  int codecLevel = 5;
+  if (options.compression == WriteOptions::Compression::Fast) codecLevel = 1;
+  if (options.compression == WriteOptions::Compression::Best) codecLevel = options.codec == "zstd" ? 19 : 9;
   int levels = options.levels;
   if (levels <= 0) {  // auto: halve until the coarsest level fits one chunk
     levels = 1;
