@@ -133,6 +133,46 @@ TEST(VtiReader, AppendedBase64) {
   expectRamp(readVolume(folder / "a.vti"), kDims);
 }
 
+std::string rampSlabText(int64_t zFirst, int64_t zLast) {
+  std::string text;
+  for (int64_t z = zFirst; z <= zLast; ++z)
+    for (int64_t y = 0; y < kDims.y; ++y)
+      for (int64_t x = 0; x < kDims.x; ++x) text += std::to_string(int(test::rampValue(x, y, z))) + " ";
+  return text;
+}
+
+std::string vtiPieces(const std::string& wholeExtent, const std::vector<std::pair<std::string, std::string>>& pieces) {
+  std::string text = "<?xml version=\"1.0\"?>\n<VTKFile type=\"ImageData\" version=\"1.0\">\n<ImageData WholeExtent=\"" +
+                     wholeExtent + "\">\n";
+  for (const auto& [extent, values] : pieces)
+    text += "<Piece Extent=\"" + extent + "\"><PointData><DataArray type=\"UInt16\" format=\"ascii\">" + values +
+            "</DataArray></PointData></Piece>\n";
+  return text + "</ImageData>\n</VTKFile>\n";
+}
+
+TEST(VtiReader, PiecesTileTheWholeExtent) {
+  auto folder = test::temporaryDirectory("vti-pieces");
+  // The second piece first: pieces are placed by their extents, not by their order.
+  writeText(folder / "a.vti", vtiPieces("0 4 0 3 0 2", {{"0 4 0 3 1 2", rampSlabText(1, 2)}, {"0 4 0 3 0 0", rampSlabText(0, 0)}}));
+  expectRamp(readVolume(folder / "a.vti"), kDims);
+}
+
+// A header of a few hundred bytes may claim a whole extent of gigabytes that its pieces do not
+// hold (found by fuzzing: 3 GB allocated before the refusal); it is refused before any allocation.
+TEST(VtiReader, PiecesThatDoNotCoverTheWholeExtentAreRefused) {
+  auto folder = test::temporaryDirectory("vti-uncovered");
+  writeText(folder / "a.vti", vtiPieces("0 381 0 210 0 10001", {{"0 4 0 3 0 0", rampSlabText(0, 0)}}));
+  try {
+    readVolume(folder / "a.vti");
+    FAIL() << "accepted a whole extent its pieces do not hold";
+  } catch (const InputError& error) {
+    EXPECT_NE(std::string(error.what()).find("pieces hold 20 of the whole extent's 806181204 voxels"), std::string::npos)
+        << error.what();
+  }
+  writeText(folder / "b.vti", vtiPieces("0 4 0 3 0 2", {{"0 4 0 3 0 0", rampSlabText(0, 0)}, {"0 4 0 3 1 1", rampSlabText(1, 1)}}));
+  EXPECT_THROW(readVolume(folder / "b.vti"), InputError);
+}
+
 TEST(VtiReader, Base64DecodesConcatenatedRuns) {
   EXPECT_EQ(decodeBase64("TWE=TWFu", "x"), (std::vector<uint8_t>{'M', 'a', 'M', 'a', 'n'}));
   EXPECT_THROW(decodeBase64("TW!=", "x"), InputError);

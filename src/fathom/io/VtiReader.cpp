@@ -190,7 +190,14 @@ Volume decodeVti(std::span<const uint8_t> bytes, const std::string& file) {
     grid.origin[row] = position;
   }
 
-  std::optional<Volume> volume;
+  // Every piece is decoded before the volume is allocated: a few hundred bytes of header can claim
+  // a whole extent of gigabytes, which only the pieces' data can confirm.
+  struct DecodedPiece {
+    Extent extent;
+    std::vector<uint8_t> values;
+    bool bigEndian;
+  };
+  std::vector<DecodedPiece> pieces;
   VoxelType type = VoxelType::F32;
   int components = 1;
   std::string arrayName;
@@ -213,60 +220,66 @@ Volume decodeVti(std::span<const uint8_t> bytes, const std::string& file) {
     VoxelType pieceType = vtiType(array.attribute("type").as_string(""), file);
     int64_t pieceComponents = array.attribute("NumberOfComponents").as_llong(1);
     if (pieceComponents < 1 || pieceComponents > 64) throw InputError(file + ": VTK XML NumberOfComponents out of range");
-    if (volume && (pieceType != type || pieceComponents != components))
+    if (!pieces.empty() && (pieceType != type || pieceComponents != components))
       throw InputError(file + ": VTK XML pieces disagree on the array type");
+    if (pieces.empty()) arrayName = array.attribute("Name").as_string("");
     type = pieceType;
     components = int(pieceComponents);
-    Index3 size = extent.size();
-    uint64_t expected = payloadBytes(size, components, type, file);
+    uint64_t expected = payloadBytes(extent.size(), components, type, file);
     std::string format = array.attribute("format").as_string("ascii");
-    std::vector<uint8_t> values;
-    bool bigEndian = encoding.bigEndian;
+    DecodedPiece decoded{extent, {}, encoding.bigEndian};
     if (format == "ascii") {
       std::string_view content = array.child_value();
-      values = decodeAsciiValues({reinterpret_cast<const uint8_t*>(content.data()), content.size()}, type,
-                                 expected / bytesPerVoxel(type), file);
-      bigEndian = hostIsBigEndian();
+      decoded.values = decodeAsciiValues({reinterpret_cast<const uint8_t*>(content.data()), content.size()}, type,
+                                         expected / bytesPerVoxel(type), file);
+      decoded.bigEndian = hostIsBigEndian();
     } else if (format == "binary") {
-      std::vector<uint8_t> decoded = decodeBase64(array.child_value(), file);
-      values = decodeBinaryBlock(decoded, encoding, expected, file);
+      decoded.values = decodeBinaryBlock(decodeBase64(array.child_value(), file), encoding, expected, file);
     } else if (format == "appended") {
       if (appended.data() == nullptr) throw InputError(file + ": VTK XML array is appended but there is no AppendedData");
       uint64_t offset = array.attribute("offset").as_ullong(0);
       if (offset > appended.size()) throw InputError(file + ": truncated: VTK XML appended offset beyond the data");
       std::string_view start = appended.substr(size_t(offset));
       if (appendedRaw) {
-        values = decodeBinaryBlock({reinterpret_cast<const uint8_t*>(start.data()), start.size()}, encoding, expected, file);
+        decoded.values =
+            decodeBinaryBlock({reinterpret_cast<const uint8_t*>(start.data()), start.size()}, encoding, expected, file);
       } else {
         // Decode no more than the largest block this array can occupy.
-        std::vector<uint8_t> decoded = decodeBase64(start, file, expected * 2 + 1024 + 8 * encoding.headerBytes * (expected / 1024 + 4));
-        values = decodeBinaryBlock(decoded, encoding, expected, file);
+        decoded.values = decodeBinaryBlock(
+            decodeBase64(start, file, expected * 2 + 1024 + 8 * encoding.headerBytes * (expected / 1024 + 4)), encoding,
+            expected, file);
       }
     } else {
       throw UnsupportedError(file + ": VTK XML data format '" + format + "' is not supported");
     }
-    // Allocate only once the data is known to be there.
-    if (!volume) {
-      arrayName = array.attribute("Name").as_string("");
-      volume = allocateVolume(grid, components, type, file);
-    }
-    // Copy the piece's rows into place.
-    Volume& target = *volume;
-    size_t voxelBytes = bytesPerVoxel(type) * size_t(components);
+    pieces.push_back(std::move(decoded));
+  }
+  if (pieces.empty()) throw InputError(file + ": VTK XML ImageData has no Piece");
+  // Pieces within the whole extent that hold as many voxels as it does cover it (VTK writes them
+  // without overlap); fewer leave a part of the volume that no data describes.
+  uint64_t covered = 0;
+  for (const DecodedPiece& piece : pieces) covered += uint64_t(piece.extent.size().product());
+  if (covered < uint64_t(grid.dims.product()))
+    throw InputError(file + ": VTK XML pieces hold " + std::to_string(covered) + " of the whole extent's " +
+                     std::to_string(grid.dims.product()) + " voxels (truncated or damaged file?)");
+
+  Volume volume = allocateVolume(grid, components, type, file);
+  size_t voxelBytes = bytesPerVoxel(type) * size_t(components);
+  for (const DecodedPiece& piece : pieces) {
+    Index3 size = piece.extent.size();
     for (int64_t z = 0; z < size.z; ++z)
       for (int64_t y = 0; y < size.y; ++y) {
-        int64_t first = grid.index(extent.lower[0] - whole.lower[0], extent.lower[1] - whole.lower[1] + y,
-                                   extent.lower[2] - whole.lower[2] + z);
+        int64_t first = grid.index(piece.extent.lower[0] - whole.lower[0], piece.extent.lower[1] - whole.lower[1] + y,
+                                   piece.extent.lower[2] - whole.lower[2] + z);
         size_t rowOffset = size_t((z * size.y + y) * size.x) * voxelBytes;
-        decodeInterleaved(target, std::span<const uint8_t>(values).subspan(rowOffset, size_t(size.x) * voxelBytes), type,
-                          bigEndian, first);
+        decodeInterleaved(volume, std::span<const uint8_t>(piece.values).subspan(rowOffset, size_t(size.x) * voxelBytes),
+                          type, piece.bigEndian, first);
       }
   }
-  if (!volume) throw InputError(file + ": VTK XML ImageData has no Piece");
-  volume->metadata["format"] = "VTK XML ImageData";
-  volume->metadata["vtk.array"] = arrayName;
-  if (encoding.compressed) volume->metadata["vtk.compressor"] = compressor;
-  return std::move(*volume);
+  volume.metadata["format"] = "VTK XML ImageData";
+  volume.metadata["vtk.array"] = arrayName;
+  if (encoding.compressed) volume.metadata["vtk.compressor"] = compressor;
+  return volume;
 }
 
 Volume readVti(const std::filesystem::path& path) { return decodeVti(readFileBytes(path), path.string()); }
