@@ -57,6 +57,9 @@ pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 # Zarr chunk codecs (no C++ Zarr library is packaged in Debian; io/OmeZarrReader uses these).
 pkg_check_modules(BLOSC REQUIRED IMPORTED_TARGET blosc)
 pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
+# Whole-buffer deflate, two to three times zlib's speed: the writers' parallel gzip and the readers'
+# inflation of gzip and zlib payloads whose size is known (io/ParallelDeflate, io/Compression).
+pkg_check_modules(DEFLATE REQUIRED IMPORTED_TARGET libdeflate)
 
 # One library; every front end (the command today, the browser server and bindings later) links it.
 file(GLOB_RECURSE FATHOM_SOURCES CONFIGURE_DEPENDS src/fathom/*.cpp)
@@ -74,7 +77,7 @@ target_link_libraries(fathom
   PUBLIC TBB::tbb Threads::Threads
   PRIVATE ZLIB::ZLIB BZip2::BZip2 PNG::PNG JPEG::JPEG TIFF::TIFF nlohmann_json::nlohmann_json
           pugixml::pugixml gdcmMSFF gdcmDSED gdcmCommon PkgConfig::HTTPLIB
-          PkgConfig::BLOSC PkgConfig::ZSTD)
+          PkgConfig::BLOSC PkgConfig::ZSTD PkgConfig::DEFLATE)
 target_include_directories(fathom PRIVATE ${GDCM_INCLUDE_DIRS})
 
 file(GLOB_RECURSE FATHOM_APP_SOURCES CONFIGURE_DEPENDS apps/fathom/*.cpp)

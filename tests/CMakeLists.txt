@@ -13,7 +13,7 @@ foreach(area core io ops pipeline render analysis document server cli)
       ${CMAKE_CURRENT_SOURCE_DIR}/support/ImageCompare.cpp)
     target_include_directories(fathom_tests_${area} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
     target_link_libraries(fathom_tests_${area} PRIVATE fathom GTest::gtest_main nlohmann_json::nlohmann_json
-      PkgConfig::HTTPLIB)
+      PkgConfig::HTTPLIB ZLIB::ZLIB)
     target_compile_definitions(fathom_tests_${area} PRIVATE
       FATHOM_SHARED_DATA="${FATHOM_SHARED_DATA}"
       FATHOM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -32,7 +32,7 @@ TEST(DisplayDefaults, AutoRangeRunsFromTheBackgroundToTheObjects) {
   DisplayDefaults defaults = displayDefaults(values, RangeRule::Auto);
   const double noise = std::sqrt(100.0 + 9);
   EXPECT_NEAR(defaults.background.level, 100, 0.15 * noise);
-  EXPECT_NEAR(defaults.opacityStart, 100 + 3 * noise, 0.5 * noise);
+  EXPECT_NEAR(defaults.opacityStart, 100 + 2.5 * noise, 0.5 * noise);
   // The colormap starts where the opacity does.
   EXPECT_EQ(defaults.range[0], defaults.opacityStart);
   // The top is inside the objects' brightness (40..150 photons above the background), far above
@@ -46,7 +46,8 @@ TEST(DisplayDefaults, AutoRangeRunsFromTheBackgroundToTheObjects) {
     if (stack.truth[0][index]) ++object, objectVisible += visible;
     else ++background, backgroundVisible += visible;
   }
-  EXPECT_LT(double(backgroundVisible) / double(background), 0.01);  // Poisson is skewed: more than 0.13%
+  // Gaussian noise puts 0.6% above 2.5 deviations; Poisson is skewed, and puts more there.
+  EXPECT_LT(double(backgroundVisible) / double(background), 0.02);
   EXPECT_GT(double(objectVisible) / double(object), 0.6);
 }
 

@@ -15,6 +15,7 @@
 #include "fathom/io/FileBytes.h"
 #include "fathom/io/FormatRegistry.h"
 #include "fathom/io/HeaderText.h"
+#include "fathom/io/ParallelDeflate.h"
 
 namespace fathom {
 namespace {

@@ -10,6 +10,7 @@
 #include "fathom/io/Compression.h"
 #include "fathom/io/Endian.h"
 #include "fathom/io/NiftiReader.h"
+#include "fathom/io/ParallelDeflate.h"
 #include "fathom/io/VolumeIO.h"
 
 namespace fathom {

@@ -8,6 +8,7 @@
 #include "fathom/core/Error.h"
 #include "fathom/io/Compression.h"
 #include "fathom/io/NrrdReader.h"
+#include "fathom/io/ParallelDeflate.h"
 #include "fathom/io/VolumeIO.h"
 
 namespace fathom {

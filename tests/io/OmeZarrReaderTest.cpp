@@ -11,6 +11,7 @@
 #include "TestData.h"
 #include "fathom/core/Error.h"
 #include "fathom/io/Compression.h"
+#include "fathom/io/ParallelDeflate.h"
 #include "fathom/io/VolumeIO.h"
 #include "fathom/volume/DisplayRange.h"
 

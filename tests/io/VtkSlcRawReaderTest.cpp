@@ -6,6 +6,7 @@
 #include "fathom/core/Error.h"
 #include "fathom/io/Compression.h"
 #include "fathom/io/Endian.h"
+#include "fathom/io/ParallelDeflate.h"
 #include "fathom/io/VolumeIO.h"
 #include "fathom/io/VtiReader.h"
 

@@ -2,6 +2,7 @@
 // files are never replaced without overwrite.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "IoTestSupport.h"
@@ -89,6 +90,30 @@ INSTANTIATE_TEST_SUITE_P(Formats, WriterRoundTrip,
                              if (c == '.') c = '_';
                            return name;
                          });
+
+// Volumes larger than one written piece (8 MiB) and than one compressed block (1 MiB): channels
+// interleaved piece by piece, blocks compressed in parallel, each read back exactly.
+TEST(WriterRoundTrip, VolumesOfManyPiecesReadBackExactly) {
+  Grid grid;
+  grid.dims = {256, 256, 21};
+  grid.spacing = {0.5, 0.5, 2};
+  Volume volume(grid, 2, VoxelType::F32);
+  for (int c = 0; c < 2; ++c)
+    for (int64_t voxel = 0; voxel < volume.voxelCount(); ++voxel)
+      volume.channel(c)[size_t(voxel)] = float(std::sin(double(voxel) * 0.001 + c) * 1000.0);
+  auto folder = test::temporaryDirectory("write-many-pieces");
+  for (const char* name : {"a.nrrd", "b.nrrd", "a.mha", "b.mhd", "a.nii", "a.nii.gz"})
+    for (auto compression : {WriteOptions::Compression::None, WriteOptions::Compression::Fast}) {
+      WriteOptions options;
+      options.overwrite = true;
+      options.compression = compression;
+      writeVolume(volume, folder / name, options);
+      Volume read = readVolume(folder / name);
+      ASSERT_EQ(read.channelCount(), 2) << name;
+      for (int c = 0; c < 2; ++c)
+        EXPECT_TRUE(std::ranges::equal(read.channel(c), volume.channel(c))) << name << " channel " << c;
+    }
+}
 
 TEST(WriterRoundTrip, TiffKeepsMicronSpacingForImageJ) {
   auto folder = test::temporaryDirectory("write-tiff-um");

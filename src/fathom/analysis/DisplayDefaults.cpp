@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <vector>
 
 #include "fathom/analysis/Histogram.h"
@@ -48,7 +49,7 @@ BackgroundEstimate backgroundOf(std::span<const float> values, const Statistics&
     // darkest tissue rather than the objects. Whole-number data gets whole-number bins, so no
     // comb of empty bins makes a false mode.
     HistogramOptions options{.bins = 512, .low = low, .high = median};
-    if (holdsWholeNumbers(values)) {
+    if (stats.wholeNumbers) {
       options.low = std::floor(low) - 0.5;
       options.high = std::ceil(median) + 0.5;
       options.bins = int(std::clamp(options.high.value() - options.low.value(), 1.0, 512.0));
@@ -62,26 +63,25 @@ BackgroundEstimate backgroundOf(std::span<const float> values, const Statistics&
   // median is the standard deviation of a normal). Not the neighbour differences of
   // estimateNoise: a flat (clipped, windowed) background has none, and those of the objects'
   // edges would be taken for its noise.
-  std::vector<float> deviations;
-  deviations.reserve(values.size() / 2 + 1);
-  auto spread = [&] {
+  // Whole-number data (every 8- and 16-bit volume) reads the median deviation off the statistics'
+  // exact histogram; other data sorts its deviations.
+  auto spread = [&](double upTo, std::optional<double> excluded) {
+    if (auto deviation = medianDeviation(stats, estimate.level, upTo, excluded)) return 1.4826 * *deviation;
+    std::vector<float> deviations;
+    deviations.reserve(values.size() / 2 + 1);
+    for (float value : values)
+      if (std::isfinite(value) && value <= upTo && !(excluded && value == float(*excluded)))
+        deviations.push_back(float(std::fabs(value - estimate.level)));
     if (deviations.empty()) return 0.0;
     auto middle = deviations.begin() + long(deviations.size() / 2);
     std::nth_element(deviations.begin(), middle, deviations.end());
     return 1.4826 * double(*middle);
   };
-  for (float value : values)
-    if (std::isfinite(value) && value <= median) deviations.push_back(float(std::fabs(value - estimate.level)));
-  estimate.noise = spread();
+  estimate.noise = spread(median, std::nullopt);
   if (estimate.noise == 0) {
     // A background clipped at one value (a confocal's zeros) hides its noise below the clip: the
     // darker three quarters that are not at the level show it.
-    double upper = stats.quantiles[kP75];
-    deviations.clear();
-    for (float value : values)
-      if (std::isfinite(value) && value != float(estimate.level) && value <= upper)
-        deviations.push_back(float(std::fabs(value - estimate.level)));
-    estimate.noise = spread();
+    estimate.noise = spread(stats.quantiles[kP75], estimate.level);
   }
   return estimate;
 }
@@ -108,8 +108,11 @@ DisplayDefaults displayDefaults(std::span<const float> values, RangeRule rule,
   if (!(maximum > minimum)) maximum = minimum + 1;
   defaults.background = backgroundOf(values, stats);
   const BackgroundEstimate& background = defaults.background;
-  // Above the background by three noise deviations, a voxel is an object's with 99.9% confidence.
-  double threshold = std::clamp(background.level + 3 * background.noise, minimum, maximum);
+  // Above the background by 2.5 noise deviations, a voxel is an object's with 99.4% confidence
+  // (Gaussian noise). Three deviations (99.9%) lost the faint rims of objects: on synthetic stacks
+  // with known objects the picture's overlap with them fell from 0.73-0.80 to 0.69-0.75, while the
+  // shared stacks showed no more background at 2.5.
+  double threshold = std::clamp(background.level + 2.5 * background.noise, minimum, maximum);
 
   defaults.projectionTop = maximum;
   if (rule == RangeRule::MinMax) {
@@ -142,7 +145,7 @@ DisplayDefaults displayDefaults(std::span<const float> values, RangeRule rule,
   // near-black of the background's own level.
   defaults.opacityStart = std::min(threshold, low + 0.5 * (high - low));
   defaults.range = {defaults.opacityStart, high};
-  defaults.rule = describe("background %g + 3 noise = %g .. 99.9th percentile %g", low, defaults.opacityStart, high);
+  defaults.rule = describe("background %g + 2.5 noise = %g .. 99.9th percentile %g", low, defaults.opacityStart, high);
   return defaults;
 }
 

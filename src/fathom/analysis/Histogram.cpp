@@ -52,9 +52,16 @@ bool finiteRange(std::span<const float> values, std::span<const uint8_t> mask, d
 }  // namespace
 
 bool holdsWholeNumbers(std::span<const float> values) {
-  for (float value : values)
-    if (std::isfinite(value) && value != std::nearbyint(value)) return false;
-  return true;
+  return parallelReduce(
+      0, int64_t(values.size()), 1 << 16, true,
+      [&](int64_t begin, int64_t end, bool whole) {
+        for (int64_t index = begin; index < end; ++index) {
+          const float value = values[size_t(index)];
+          whole = whole && (!std::isfinite(value) || value == std::nearbyint(value));
+        }
+        return whole;
+      },
+      [](bool a, bool b) { return a && b; });
 }
 
 Histogram computeHistogram(std::span<const float> values, const HistogramOptions& options,

@@ -4,7 +4,10 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <fstream>
+#include <new>
 #include <limits>
 #include <sstream>
 #include <string>
@@ -81,6 +84,24 @@ std::unique_ptr<float[]> makeLargeBuffer(size_t count) {
   adviseHugePages(buffer.get(), count * sizeof(float));
   return buffer;
 }
+
+ZeroedFloats::ZeroedFloats(size_t count) : size_(count) {
+  if (count == 0) return;
+  data_.reset(static_cast<float*>(std::calloc(count, sizeof(float))));
+  if (!data_) throw std::bad_alloc();
+  adviseHugePages(data_.get(), count * sizeof(float));
+}
+
+ZeroedFloats::ZeroedFloats(const ZeroedFloats& other) : ZeroedFloats(other.size_) {
+  if (size_) std::memcpy(data_.get(), other.data_.get(), size_ * sizeof(float));
+}
+
+ZeroedFloats& ZeroedFloats::operator=(const ZeroedFloats& other) {
+  if (this != &other) *this = ZeroedFloats(other);
+  return *this;
+}
+
+void ZeroedFloats::Free::operator()(float* data) const { std::free(data); }
 
 void assignLarge(std::vector<float>& values, size_t count, const float* first) {
   std::vector<float> fresh;

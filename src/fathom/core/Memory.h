@@ -34,6 +34,33 @@ std::unique_ptr<float[]> makeLargeBuffer(size_t count);
 void assignLarge(std::vector<float>& values, size_t count, const float* first = nullptr);
 std::shared_ptr<std::vector<float>> makeLargeVector(size_t count, const float* first = nullptr);
 
+// A volume's channel: `count` zeros from calloc. Large blocks come fresh from the kernel and are
+// zero already, so no pass is made over them: their pages are first touched by the first real
+// write -- a reader's parallel decode -- instead of by a zero-fill on one thread (16384 page faults
+// per 64 MiB before any work). Advised for huge pages, as makeLargeBuffer.
+class ZeroedFloats {
+ public:
+  ZeroedFloats() = default;
+  explicit ZeroedFloats(size_t count);
+  ZeroedFloats(const ZeroedFloats& other);
+  ZeroedFloats& operator=(const ZeroedFloats& other);
+  ZeroedFloats(ZeroedFloats&&) noexcept = default;
+  ZeroedFloats& operator=(ZeroedFloats&&) noexcept = default;
+
+  float* data() { return data_.get(); }
+  const float* data() const { return data_.get(); }
+  size_t size() const { return size_; }
+  float& operator[](size_t index) { return data_[index]; }
+  float operator[](size_t index) const { return data_[index]; }
+
+ private:
+  struct Free {
+    void operator()(float* data) const;
+  };
+  std::unique_ptr<float[], Free> data_;
+  size_t size_ = 0;
+};
+
 // "1.5 MiB" and the like.
 std::string formatBytes(uint64_t bytes);
 

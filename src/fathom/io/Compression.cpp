@@ -4,7 +4,6 @@
 #include <zlib.h>
 
 #include <algorithm>
-#include <climits>
 
 #include "fathom/core/Error.h"
 #include "fathom/core/Memory.h"
@@ -143,45 +142,6 @@ std::vector<uint8_t> bunzip2Bytes(std::span<const uint8_t> compressed, uint64_t 
   checkComplete(produced, maxBytes, exact, what);
   output.resize(size_t(produced));
   return output;
-}
-
-namespace {
-std::vector<uint8_t> deflateWith(std::span<const uint8_t> data, int windowBits, const std::string& what, int level) {
-  z_stream stream{};
-  if (deflateInit2(&stream, level, Z_DEFLATED, windowBits, 8, Z_DEFAULT_STRATEGY) != Z_OK)
-    throw Error(what + ": cannot initialize zlib");
-  std::vector<uint8_t> output(deflateBound(&stream, uLong(std::min<uint64_t>(data.size(), ULONG_MAX))) + 64);
-  uint64_t consumed = 0;
-  int status = Z_OK;
-  do {
-    if (stream.avail_in == 0 && consumed < data.size()) {
-      uint64_t take = std::min<uint64_t>(kChunk, data.size() - consumed);
-      stream.next_in = const_cast<Bytef*>(data.data() + consumed);
-      stream.avail_in = unsigned(take);
-      consumed += take;
-    }
-    if (stream.total_out + 65536 > output.size()) output.resize(output.size() * 2);
-    uint64_t room = std::min<uint64_t>(kChunk, output.size() - stream.total_out);
-    stream.next_out = output.data() + stream.total_out;
-    stream.avail_out = unsigned(room);
-    status = deflate(&stream, consumed >= data.size() && stream.avail_in == 0 ? Z_FINISH : Z_NO_FLUSH);
-    if (status == Z_STREAM_ERROR) {
-      deflateEnd(&stream);
-      throw Error(what + ": compression failed");
-    }
-  } while (status != Z_STREAM_END);
-  output.resize(size_t(stream.total_out));
-  deflateEnd(&stream);
-  return output;
-}
-}  // namespace
-
-std::vector<uint8_t> gzipBytes(std::span<const uint8_t> data, const std::string& what, int level) {
-  return deflateWith(data, 15 + 16, what, level);
-}
-
-std::vector<uint8_t> zlibBytes(std::span<const uint8_t> data, const std::string& what, int level) {
-  return deflateWith(data, 15, what, level);
 }
 
 }  // namespace fathom

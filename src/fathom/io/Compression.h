@@ -16,10 +16,7 @@ std::vector<uint8_t> inflateBytes(std::span<const uint8_t> compressed, uint64_t 
 std::vector<uint8_t> bunzip2Bytes(std::span<const uint8_t> compressed, uint64_t maxBytes, bool exact,
                                   const std::string& what);
 
-// Compressors for the writers: gzip members (NRRD, .nii.gz) and zlib streams (MetaImage .zraw).
-// `level`: deflate's 1 (fast) .. 9 (best).
-std::vector<uint8_t> gzipBytes(std::span<const uint8_t> data, const std::string& what, int level = 6);
-std::vector<uint8_t> zlibBytes(std::span<const uint8_t> data, const std::string& what, int level = 6);
+// The compressors are in ParallelDeflate.h.
 
 bool looksGzipped(std::span<const uint8_t> bytes);
 

@@ -33,7 +33,18 @@ bool parseBool(std::string_view value) {
   return lower == "true" || lower == "1" || lower == "yes";
 }
 
-Volume assemble(const MetaImageHeader& header, std::span<const uint8_t> payload, const std::string& file) {
+// A fourth axis (time) becomes planar channels: how many volumes the file holds.
+int64_t framesOf(const MetaImageHeader& header, const std::string& file) {
+  int64_t frames = 1;
+  for (int axis = 3; axis < header.dimensions; ++axis) frames *= header.sizes[size_t(axis)];
+  if (frames > 1 && header.channels > 1)
+    throw UnsupportedError(file + ": MetaImage with both channels and a fourth axis is not supported");
+  if (frames > 4096) throw UnsupportedError(file + ": MetaImage with more than 4096 volumes is not supported");
+  return frames;
+}
+
+// The volume the header describes, with its metadata, before any voxel is decoded.
+Volume allocateFor(const MetaImageHeader& header, const std::string& file) {
   Grid grid;
   Index3 dims{1, 1, 1};
   int spatial = std::min(header.dimensions, 3);
@@ -55,14 +66,16 @@ Volume assemble(const MetaImageHeader& header, std::span<const uint8_t> payload,
           grid.direction[size_t(row * 3 + axis)] = header.transform[size_t(axis * n + row)];
   }
   grid.dims = dims;
-  // A fourth axis (time) becomes planar channels.
-  int64_t frames = 1;
-  for (int axis = 3; axis < n; ++axis) frames *= header.sizes[size_t(axis)];
-  if (frames > 1 && header.channels > 1)
-    throw UnsupportedError(file + ": MetaImage with both channels and a fourth axis is not supported");
-  if (frames > 4096) throw UnsupportedError(file + ": MetaImage with more than 4096 volumes is not supported");
-  int channels = header.channels * int(frames);
-  Volume volume = allocateVolume(grid, channels, header.type, file);
+  Volume volume = allocateVolume(grid, header.channels * int(framesOf(header, file)), header.type, file);
+  volume.metadata["format"] = "MetaImage";
+  for (const char* key : {"AnatomicalOrientation", "Modality", "ElementDataFile"})
+    if (auto it = header.fields.find(key); it != header.fields.end()) volume.metadata[std::string("metaimage.") + key] = it->second;
+  return volume;
+}
+
+Volume assemble(const MetaImageHeader& header, std::span<const uint8_t> payload, const std::string& file) {
+  Volume volume = allocateFor(header, file);
+  const int64_t frames = framesOf(header, file);
   if (frames == 1) {
     decodeInterleaved(volume, payload, header.type, header.bigEndian);
   } else {
@@ -71,10 +84,21 @@ Volume assemble(const MetaImageHeader& header, std::span<const uint8_t> payload,
       decodeChannel(volume, frame, payload.subspan(size_t(frameBytes) * size_t(frame), size_t(frameBytes)), header.type,
                     header.bigEndian);
   }
-  volume.metadata["format"] = "MetaImage";
-  for (const char* key : {"AnatomicalOrientation", "Modality", "ElementDataFile"})
-    if (auto it = header.fields.find(key); it != header.fields.end()) volume.metadata[std::string("metaimage.") + key] = it->second;
   return volume;
+}
+
+// Where a raw block of `expected` bytes starts in a file of `size` bytes whose data begins at
+// `dataStart`: after HeaderSize bytes, or (HeaderSize -1) at the end of the file.
+uint64_t rawBlockOffset(const MetaImageHeader& header, uint64_t dataStart, uint64_t size, uint64_t expected,
+                        const std::string& file) {
+  const uint64_t available = size > dataStart ? size - dataStart : 0;
+  if (header.headerSize == -1) {
+    requirePayload(available, expected, file);
+    return size - expected;
+  }
+  const uint64_t skip = header.headerSize > 0 ? uint64_t(header.headerSize) : 0;
+  if (skip > available) requirePayload(0, expected, file);
+  return dataStart + skip;
 }
 
 uint64_t expectedBytes(const MetaImageHeader& header, const std::string& file) {
@@ -203,7 +227,15 @@ Volume readMetaImage(const std::filesystem::path& path) {
   MetaImageHeader header = parseMetaImageHeader(text, file);
   uint64_t expected = expectedBytes(header, file);
   checkAllocation(expected, file);
+  // Uncompressed voxels of one volume are decoded straight from the file, without a copy.
+  const bool straight = !header.compressed && framesOf(header, file) == 1;
   if (header.dataFile == "LOCAL") {
+    if (straight) {
+      Volume volume = allocateFor(header, file);
+      const uint64_t offset = rawBlockOffset(header, header.headerBytes, size, expected, file);
+      decodeInterleavedFromFile(volume, {path, offset, header.type, header.bigEndian}, 0, volume.voxelCount());
+      return volume;
+    }
     std::vector<uint8_t> rest = readFileBytes(path, header.headerBytes);
     MetaImageHeader local = header;
     local.headerSize = 0;
@@ -213,12 +245,28 @@ Volume readMetaImage(const std::filesystem::path& path) {
   if (expected % names.size() != 0)
     throw InputError(file + ": " + std::to_string(names.size()) + " data files cannot split the data evenly");
   uint64_t perFile = expected / names.size();
-  std::vector<uint8_t> payload;
-  for (const auto& name : names) {
+  auto dataPathOf = [&](const std::string& name) {
     std::filesystem::path dataPath = std::filesystem::path(name).is_absolute() ? std::filesystem::path(name)
                                                                               : path.parent_path() / name;
     if (!std::filesystem::exists(dataPath))
       throw IoError(file + ": data file " + dataPath.string() + " does not exist");
+    return dataPath;
+  };
+  const uint64_t voxelBytes = bytesPerVoxel(header.type) * uint64_t(header.channels);
+  if (straight && perFile % voxelBytes == 0) {
+    Volume volume = allocateFor(header, file);
+    const int64_t voxelsPerFile = int64_t(perFile / voxelBytes);
+    for (size_t index = 0; index < names.size(); ++index) {
+      std::filesystem::path dataPath = dataPathOf(names[index]);
+      const uint64_t offset = rawBlockOffset(header, 0, fileSizeOf(dataPath), perFile, dataPath.string());
+      decodeInterleavedFromFile(volume, {dataPath, offset, header.type, header.bigEndian},
+                                int64_t(index) * voxelsPerFile, voxelsPerFile);
+    }
+    return volume;
+  }
+  std::vector<uint8_t> payload;
+  for (const auto& name : names) {
+    std::filesystem::path dataPath = dataPathOf(name);
     std::vector<uint8_t> bytes;
     if (!header.compressed && header.headerSize >= 0) {
       uint64_t dataSize = fileSizeOf(dataPath);

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstring>
 #include <sstream>
+#include <variant>
 
 #include "fathom/core/Error.h"
 #include "fathom/volume/DisplayRange.h"
@@ -94,7 +95,11 @@ void applyMatrix(Grid& grid, const std::array<std::array<double, 4>, 3>& matrix,
   for (int row = 0; row < 3; ++row) grid.origin[row] = matrix[size_t(row)][3];
 }
 
-Volume buildVolume(const NiftiHeader& header, std::span<const uint8_t> payload, const std::string& file) {
+// The voxels: bytes in memory (inflated, or given), or raw bytes in the file from an offset on,
+// decoded straight from it without a copy.
+using NiftiPayload = std::variant<std::span<const uint8_t>, RawPayload>;
+
+Volume buildVolume(const NiftiHeader& header, const NiftiPayload& payload, const std::string& file) {
   StoredLayout layout = layoutOf(header.datatype, file);
   Grid grid;
   grid.dims = {header.dim[1], header.dim[0] >= 2 ? header.dim[2] : 1, header.dim[0] >= 3 ? header.dim[3] : 1};
@@ -109,7 +114,8 @@ Volume buildVolume(const NiftiHeader& header, std::span<const uint8_t> payload, 
     throw UnsupportedError(file + ": RGB NIfTI data with more than one volume is not supported");
   int channels = int(extra) * layout.components;
   uint64_t expected = payloadBytes(grid.dims, channels, layout.type, file);
-  requirePayload(payload.size(), expected, file);
+  const auto* bytes = std::get_if<std::span<const uint8_t>>(&payload);
+  if (bytes) requirePayload(bytes->size(), expected, file);
 
   int spaceUnit = header.xyztUnits & 7;
   grid.unit = spaceUnit == 1 ? "m" : spaceUnit == 2 ? "mm" : spaceUnit == 3 ? "µm" : "";
@@ -123,13 +129,29 @@ Volume buildVolume(const NiftiHeader& header, std::span<const uint8_t> payload, 
     applyMatrix(grid, qformMatrix(header), header);
 
   Volume volume = allocateVolume(grid, channels, layout.type, file);
-  if (layout.components > 1) {
-    decodeInterleaved(volume, payload.first(size_t(expected)), layout.type, header.swapped != hostIsBigEndian());
+  const bool bigEndian = header.swapped != hostIsBigEndian();
+  const uint64_t channelBytes = expected / uint64_t(channels);
+  if (bytes) {
+    if (layout.components > 1) {
+      decodeInterleaved(volume, bytes->first(size_t(expected)), layout.type, bigEndian);
+    } else {
+      for (int channel = 0; channel < channels; ++channel)
+        decodeChannel(volume, channel, bytes->subspan(size_t(channelBytes) * size_t(channel), size_t(channelBytes)),
+                      layout.type, bigEndian);
+    }
   } else {
-    uint64_t channelBytes = expected / uint64_t(channels);
-    for (int channel = 0; channel < channels; ++channel)
-      decodeChannel(volume, channel, payload.subspan(size_t(channelBytes) * size_t(channel), size_t(channelBytes)),
-                    layout.type, header.swapped != hostIsBigEndian());
+    RawPayload raw = std::get<RawPayload>(payload);
+    raw.type = layout.type;
+    raw.bigEndian = bigEndian;
+    if (layout.components > 1) {
+      decodeInterleavedFromFile(volume, raw, 0, volume.voxelCount());
+    } else {
+      const uint64_t first = raw.offset;
+      for (int channel = 0; channel < channels; ++channel) {
+        raw.offset = first + channelBytes * uint64_t(channel);
+        decodeChannelFromFile(volume, channel, raw, 0, volume.voxelCount());
+      }
+    }
   }
   // NIfTI: a slope of 0 (or a non-finite one) means "no scaling".
   if (header.sclSlope != 0 && std::isfinite(header.sclSlope) && std::isfinite(header.sclInter)) {
@@ -293,7 +315,7 @@ Volume readNifti(const std::filesystem::path& path) {
     uint64_t size = fileSizeOf(path);
     if (offset > size) requirePayload(0, expected, file);
     requirePayload(size - offset, expected, file);
-    return buildVolume(header, readFileBytes(path, offset, expected), file);
+    return buildVolume(header, RawPayload{path, offset}, file);
   }
   // A .hdr/.img pair: the data sits in the .img next to it (maybe gzipped).
   std::filesystem::path image = path;
@@ -304,10 +326,13 @@ Volume readNifti(const std::filesystem::path& path) {
     if (!std::filesystem::exists(gz)) throw IoError(file + ": its data file " + image.string() + " does not exist");
     image = gz;
   }
-  std::vector<uint8_t> data = readFileBytes(image);
-  if (looksGzipped(data)) data = inflateBytes(data, expected, true, image.string());
+  if (!looksGzipped(readFilePrefix(image, 2))) {
+    requirePayload(fileSizeOf(image), expected, image.string());
+    return buildVolume(header, RawPayload{image, 0}, file);
+  }
+  std::vector<uint8_t> data = inflateBytes(readFileBytes(image), expected, true, image.string());
   requirePayload(data.size(), expected, image.string());
-  return buildVolume(header, data, file);
+  return buildVolume(header, std::span<const uint8_t>(data), file);
 }
 
 }  // namespace fathom

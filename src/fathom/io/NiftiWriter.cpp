@@ -3,11 +3,11 @@
 // most NRRD) are turned into NIfTI's RAS+ by negating x and y.
 #include <cmath>
 #include <cstring>
-#include "fathom/io/OutputFile.h"
 
 #include "fathom/core/Error.h"
-#include "fathom/io/Compression.h"
 #include "fathom/io/Endian.h"
+#include "fathom/io/OutputFile.h"
+#include "fathom/io/ParallelDeflate.h"
 #include "fathom/io/VolumeWriters.h"
 #include "fathom/io/VoxelEncoding.h"
 
@@ -107,11 +107,18 @@ void writeNifti(const Volume& volume, const std::filesystem::path& target, int l
   for (int row = 0; row < 3; ++row) storeValue<float>(p + 268 + 4 * row, float(flip[row] * grid.origin[row]));
   std::memcpy(p + 344, "n+1\0", 4);
 
-  std::vector<uint8_t> file = header;
-  std::vector<uint8_t> data = planarFloatBytes(volume);
-  file.insert(file.end(), data.begin(), data.end());
-  if (compress) file = gzipBytes(file, target.string(), level);
-  writeFile(target, target, {file});
+  FileSink sink(target, target);
+  if (compress) {
+    ParallelDeflate deflate(ParallelDeflate::Format::Gzip, level, [&](std::span<const uint8_t> piece) { sink.write(piece); },
+                            target.string());
+    deflate.write(header);
+    forEachPlanarFloatPiece(volume, [&](std::span<const uint8_t> piece) { deflate.write(piece); });
+    deflate.finish();
+  } else {
+    sink.write(header);
+    forEachPlanarFloatPiece(volume, [&](std::span<const uint8_t> piece) { sink.write(piece); });
+  }
+  sink.close();
 }
 
 }  // namespace fathom

@@ -216,20 +216,11 @@ std::vector<uint8_t> decodePiece(std::span<const uint8_t> bytes, const NrrdHeade
   return decodeAsciiValues(data, header.type, expected / bytesPerVoxel(header.type), file);
 }
 
-Volume assemble(const NrrdHeader& header, std::span<const uint8_t> payload, const std::string& file) {
+// The volume the header describes, with its metadata, before any voxel is decoded.
+Volume allocateFor(const NrrdHeader& header, const std::string& file) {
   AxisLayout layout = axisLayout(header, file);
-  Grid grid = gridOf(header, layout);
-  int channels = layout.leadingChannels * layout.trailingChannels;
-  Volume volume = allocateVolume(grid, channels, header.type, file);
-  bool bigEndian = header.encoding == "ascii" ? false : header.bigEndian;
-  if (layout.trailingChannels == 1) {
-    decodeInterleaved(volume, payload, header.type, bigEndian);
-  } else {
-    uint64_t channelBytes = payload.size() / uint64_t(layout.trailingChannels);
-    for (int channel = 0; channel < layout.trailingChannels; ++channel)
-      decodeChannel(volume, channel, payload.subspan(size_t(channelBytes) * size_t(channel), size_t(channelBytes)),
-                    header.type, bigEndian);
-  }
+  Volume volume = allocateVolume(gridOf(header, layout), layout.leadingChannels * layout.trailingChannels, header.type,
+                                 file);
   volume.metadata["format"] = "NRRD";
   if (!header.space.empty()) {
     std::string space = toLower(header.space);
@@ -240,6 +231,40 @@ Volume assemble(const NrrdHeader& header, std::span<const uint8_t> payload, cons
   for (const auto& [key, value] : header.fields)
     if (key == "content" || key == "modality" || key.rfind("kinds", 0) == 0) volume.metadata["nrrd." + key] = value;
   return volume;
+}
+
+Volume assemble(const NrrdHeader& header, std::span<const uint8_t> payload, const std::string& file) {
+  Volume volume = allocateFor(header, file);
+  const int trailingChannels = axisLayout(header, file).trailingChannels;
+  bool bigEndian = header.encoding == "ascii" ? false : header.bigEndian;
+  if (trailingChannels == 1) {
+    decodeInterleaved(volume, payload, header.type, bigEndian);
+  } else {
+    uint64_t channelBytes = payload.size() / uint64_t(trailingChannels);
+    for (int channel = 0; channel < trailingChannels; ++channel)
+      decodeChannel(volume, channel, payload.subspan(size_t(channelBytes) * size_t(channel), size_t(channelBytes)),
+                    header.type, bigEndian);
+  }
+  return volume;
+}
+
+// Raw data that can be decoded straight from its files, with no copy of the payload: the common
+// case (no line skip, channels fastest or a single channel).
+bool readsStraightFromFile(const NrrdHeader& header, const std::string& file) {
+  return header.encoding == "raw" && header.lineSkip == 0 && axisLayout(header, file).trailingChannels == 1;
+}
+
+// Where a raw piece of `expected` bytes starts in a file of `size` bytes whose data begins at
+// `dataStart`: after the byte skip, or (byte skip -1) at the end of the file.
+uint64_t rawPieceOffset(const NrrdHeader& header, uint64_t dataStart, uint64_t size, uint64_t expected,
+                        const std::string& file) {
+  const uint64_t available = size > dataStart ? size - dataStart : 0;
+  if (header.byteSkip == -1) {
+    requirePayload(available, expected, file);
+    return size - expected;
+  }
+  if (uint64_t(header.byteSkip) > available) requirePayload(0, expected, file);
+  return dataStart + uint64_t(header.byteSkip);
 }
 
 uint64_t expectedBytes(const NrrdHeader& header, const std::string& file) {
@@ -390,6 +415,12 @@ Volume readNrrd(const std::filesystem::path& path) {
   if (header.dataFiles.empty()) {
     if (header.headerBytes >= head.size() && size > head.size())
       throw InputError(file + ": NRRD header longer than 1 MiB or without the blank line that ends it");
+    if (readsStraightFromFile(header, file)) {
+      Volume volume = allocateFor(header, file);
+      const uint64_t offset = rawPieceOffset(header, header.headerBytes, size, expected, file);
+      decodeInterleavedFromFile(volume, {path, offset, header.type, header.bigEndian}, 0, volume.voxelCount());
+      return volume;
+    }
     std::vector<uint8_t> rest = readFileBytes(path, header.headerBytes);
     std::vector<uint8_t> payload = decodePiece(rest, header, expected, file);
     return assemble(header, payload, file);
@@ -406,12 +437,28 @@ Volume readNrrd(const std::filesystem::path& path) {
                        " bytes do not match the sizes");
   }
   uint64_t perFile = expected / files;
-  std::vector<uint8_t> payload;
   auto folder = path.parent_path();
-  for (const auto& name : header.dataFiles) {
+  auto dataPathOf = [&](const std::string& name) {
     std::filesystem::path dataPath = std::filesystem::path(name).is_absolute() ? std::filesystem::path(name) : folder / name;
     if (!std::filesystem::exists(dataPath))
       throw IoError(file + ": data file " + dataPath.string() + " does not exist");
+    return dataPath;
+  };
+  if (readsStraightFromFile(header, file) && 
+      perFile % (bytesPerVoxel(header.type) * uint64_t(axisLayout(header, file).leadingChannels)) == 0) {
+    Volume volume = allocateFor(header, file);
+    const int64_t voxelsPerFile = volume.voxelCount() / int64_t(files);
+    for (size_t index = 0; index < files; ++index) {
+      std::filesystem::path dataPath = dataPathOf(header.dataFiles[index]);
+      const uint64_t offset = rawPieceOffset(header, 0, fileSizeOf(dataPath), perFile, dataPath.string());
+      decodeInterleavedFromFile(volume, {dataPath, offset, header.type, header.bigEndian},
+                                int64_t(index) * voxelsPerFile, voxelsPerFile);
+    }
+    return volume;
+  }
+  std::vector<uint8_t> payload;
+  for (const auto& name : header.dataFiles) {
+    std::filesystem::path dataPath = dataPathOf(name);
     std::vector<uint8_t> bytes = readFileBytes(dataPath);
     std::vector<uint8_t> piece = decodePiece(bytes, header, perFile, dataPath.string());
     payload.insert(payload.end(), piece.begin(), piece.end());

@@ -1,10 +1,10 @@
-// NRRD: one attached file, float32 little-endian, gzip unless asked not to; geometry as space
+// NRRD: one attached file, float32 little-endian, gzip when asked (--compress); geometry as space
 // directions and space origin so orientation survives; channels as a leading "vector" axis.
 #include <cstdio>
-#include "fathom/io/OutputFile.h"
 
 #include "fathom/core/Error.h"
-#include "fathom/io/Compression.h"
+#include "fathom/io/OutputFile.h"
+#include "fathom/io/ParallelDeflate.h"
 #include "fathom/io/VolumeWriters.h"
 #include "fathom/io/VoxelEncoding.h"
 
@@ -73,9 +73,17 @@ void writeNrrd(const Volume& volume, const std::filesystem::path& target, const 
   if (!grid.unit.empty())
     header += "space units: \"" + grid.unit + "\" \"" + grid.unit + "\" \"" + grid.unit + "\"\n";
   header += "\n";
-  std::vector<uint8_t> data = interleavedFloatBytes(volume);
-  if (compress) data = gzipBytes(data, finalPath.string(), level);
-  writeFile(target, finalPath, {std::span(reinterpret_cast<const uint8_t*>(header.data()), header.size()), data});
+  FileSink sink(target, finalPath);
+  sink.write(header);
+  if (compress) {
+    ParallelDeflate deflate(ParallelDeflate::Format::Gzip, level, [&](std::span<const uint8_t> piece) { sink.write(piece); },
+                            finalPath.string());
+    forEachInterleavedFloatPiece(volume, [&](std::span<const uint8_t> piece) { deflate.write(piece); });
+    deflate.finish();
+  } else {
+    forEachInterleavedFloatPiece(volume, [&](std::span<const uint8_t> piece) { sink.write(piece); });
+  }
+  sink.close();
 }
 
 }  // namespace fathom

@@ -14,6 +14,7 @@
 #include "fathom/core/Parallel.h"
 #include "fathom/io/Compression.h"
 #include "fathom/io/OutputFile.h"
+#include "fathom/io/ParallelDeflate.h"
 #include "fathom/volume/Downsample.h"
 
 namespace fathom {

@@ -6,6 +6,7 @@
 #include <cerrno>
 #include <cstring>
 #include <random>
+#include <utility>
 
 #include "fathom/core/Error.h"
 
@@ -63,24 +64,42 @@ namespace {
 
 }  // namespace
 
+FileSink::FileSink(const std::filesystem::path& file, const std::filesystem::path& shownAs) : shownAs_(shownAs) {
+  descriptor_ = ::open(file.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+  if (descriptor_ < 0) throw IoError(shownAs_.string() + ": cannot open for writing: " + systemReason(errno));
+}
+
+FileSink::~FileSink() {
+  if (descriptor_ >= 0) ::close(descriptor_);
+}
+
+void FileSink::write(std::span<const uint8_t> bytes) {
+  if (descriptor_ < 0) throw Error(shownAs_.string() + ": written after it was closed");
+  while (!bytes.empty()) {
+    const ssize_t written = ::write(descriptor_, bytes.data(), bytes.size());
+    if (written < 0 && errno == EINTR) continue;
+    if (written <= 0) throw IoError(shownAs_.string() + ": write failed: " + systemReason(written < 0 ? errno : ENOSPC));
+    bytes = bytes.subspan(size_t(written));
+    written_ += uint64_t(written);
+  }
+}
+
+void FileSink::write(std::string_view text) {
+  write(std::span(reinterpret_cast<const uint8_t*>(text.data()), text.size()));
+}
+
+void FileSink::close() {
+  const int descriptor = std::exchange(descriptor_, -1);
+  // Network and some local file systems report a full disk only when the file is closed.
+  if (descriptor >= 0 && ::close(descriptor) != 0)
+    throw IoError(shownAs_.string() + ": write failed: " + systemReason(errno));
+}
+
 void writeFile(const std::filesystem::path& file, const std::filesystem::path& shownAs,
                std::initializer_list<std::span<const uint8_t>> pieces) {
-  const int descriptor = ::open(file.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
-  if (descriptor < 0) throw IoError(shownAs.string() + ": cannot open for writing: " + systemReason(errno));
-  for (std::span<const uint8_t> piece : pieces) {
-    while (!piece.empty()) {
-      const ssize_t written = ::write(descriptor, piece.data(), piece.size());
-      if (written < 0 && errno == EINTR) continue;
-      if (written <= 0) {
-        const int error = written < 0 ? errno : ENOSPC;
-        ::close(descriptor);
-        throw IoError(shownAs.string() + ": write failed: " + systemReason(error));
-      }
-      piece = piece.subspan(size_t(written));
-    }
-  }
-  // Network and some local file systems report a full disk only when the file is closed.
-  if (::close(descriptor) != 0) throw IoError(shownAs.string() + ": write failed: " + systemReason(errno));
+  FileSink sink(file, shownAs);
+  for (std::span<const uint8_t> piece : pieces) sink.write(piece);
+  sink.close();
 }
 
 void writeFile(const std::filesystem::path& file, const std::filesystem::path& shownAs, std::string_view text) {

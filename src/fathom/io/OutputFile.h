@@ -18,6 +18,29 @@ void checkWritable(const std::filesystem::path& path, bool overwrite);
 // Refuses to write over the file being read (IoError), with or without --force.
 void checkNotInput(const std::filesystem::path& output, const std::filesystem::path& input);
 
+// A file written piece by piece, so that a volume is written from its own memory or in pieces of
+// a reused buffer instead of as one volume-sized copy. Errors throw IoError naming `shownAs` --
+// the name the user gave, not the temporary's -- with the system's reason ("no space left on the
+// device"). close() reports what the file system reports only then; the destructor closes
+// without a word (an exception is already on its way).
+class FileSink {
+ public:
+  FileSink(const std::filesystem::path& file, const std::filesystem::path& shownAs);
+  ~FileSink();
+  FileSink(const FileSink&) = delete;
+  FileSink& operator=(const FileSink&) = delete;
+
+  void write(std::span<const uint8_t> bytes);
+  void write(std::string_view text);
+  void close();
+  uint64_t bytesWritten() const { return written_; }
+
+ private:
+  std::filesystem::path shownAs_;
+  int descriptor_ = -1;
+  uint64_t written_ = 0;
+};
+
 // Writes the pieces one after another into `file` (created or truncated). A failure throws
 // IoError naming `shownAs` -- the name the user gave, not the temporary's -- with the system's
 // reason ("no space left on the device").

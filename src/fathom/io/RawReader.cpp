@@ -21,8 +21,8 @@ Volume readRaw(const std::filesystem::path& path, const ReadOptions& options) {
   if (options.rawHeaderBytes > size) requirePayload(0, expected, file);
   requirePayload(size - options.rawHeaderBytes, expected, file);
   Volume volume = allocateVolume(grid, options.rawChannels, *options.rawType, file);
-  std::vector<uint8_t> bytes = readFileBytes(path, options.rawHeaderBytes, expected);
-  decodeInterleaved(volume, bytes, *options.rawType, options.rawBigEndian);
+  decodeInterleavedFromFile(volume, {path, options.rawHeaderBytes, *options.rawType, options.rawBigEndian}, 0,
+                            volume.voxelCount());
   volume.metadata["format"] = "raw";
   if (size - options.rawHeaderBytes > expected)
     volume.metadata["raw.trailing_bytes"] = std::to_string(size - options.rawHeaderBytes - expected);

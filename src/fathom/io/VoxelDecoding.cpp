@@ -1,5 +1,12 @@
 #include "fathom/io/VoxelDecoding.h"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstring>
 #include <vector>
 
 #include "fathom/core/Error.h"
@@ -72,6 +79,79 @@ void decodeInterleaved(Volume& volume, std::span<const uint8_t> bytes, VoxelType
     for (int64_t voxel = begin; voxel < end; ++voxel)
       for (int channel = 0; channel < channels; ++channel)
         targets[size_t(channel)][voxel] = values[size_t(voxel - begin) * size_t(channels) + size_t(channel)];
+  });
+}
+
+namespace {
+
+// A file open for reading, closed on every path out.
+class ReadDescriptor {
+ public:
+  explicit ReadDescriptor(const std::filesystem::path& path) : path_(path) {
+    descriptor_ = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (descriptor_ < 0) throw IoError(path.string() + ": cannot open for reading: " + std::strerror(errno));
+  }
+  ~ReadDescriptor() { ::close(descriptor_); }
+  ReadDescriptor(const ReadDescriptor&) = delete;
+  ReadDescriptor& operator=(const ReadDescriptor&) = delete;
+
+  uint64_t size() const {
+    struct stat status {};
+    if (::fstat(descriptor_, &status) != 0) throw IoError(path_.string() + ": cannot read its size");
+    return uint64_t(status.st_size);
+  }
+  // Exactly bytes.size() bytes from `offset`.
+  void readAt(std::span<uint8_t> bytes, uint64_t offset) const {
+    while (!bytes.empty()) {
+      const ssize_t got = ::pread(descriptor_, bytes.data(), bytes.size(), off_t(offset));
+      if (got < 0 && errno == EINTR) continue;
+      if (got < 0) throw IoError(path_.string() + ": read failed: " + std::strerror(errno));
+      if (got == 0) throw InputError(path_.string() + ": truncated while it was read");
+      bytes = bytes.subspan(size_t(got));
+      offset += uint64_t(got);
+    }
+  }
+
+ private:
+  std::filesystem::path path_;
+  int descriptor_ = -1;
+};
+
+// Calls decode(bytes, firstVoxelOfPiece) for pieces of whole voxels of `voxelBytes`, read in
+// parallel, each task into one buffer of its own.
+template <class Decode>
+void forEachPieceOfFile(const RawPayload& payload, size_t voxelBytes, int64_t voxels, Decode&& decode) {
+  ReadDescriptor file(payload.path);
+  const uint64_t bytes = uint64_t(voxels) * voxelBytes;
+  const uint64_t size = file.size();
+  requirePayload(size >= payload.offset ? size - payload.offset : 0, bytes, payload.path.string());
+  const int64_t pieceVoxels = std::max<int64_t>(1, int64_t((size_t(1) << 20) / voxelBytes));
+  const int64_t pieces = (voxels + pieceVoxels - 1) / pieceVoxels;
+  parallelFor(0, pieces, 1, [&](int64_t begin, int64_t end) {
+    std::vector<uint8_t> buffer;
+    for (int64_t piece = begin; piece < end; ++piece) {
+      const int64_t first = piece * pieceVoxels;
+      const int64_t count = std::min(pieceVoxels, voxels - first);
+      buffer.resize(size_t(count) * voxelBytes);
+      file.readAt(buffer, payload.offset + uint64_t(first) * voxelBytes);
+      decode(std::span<const uint8_t>(buffer), first);
+    }
+  });
+}
+
+}  // namespace
+
+void decodeInterleavedFromFile(Volume& volume, const RawPayload& payload, int64_t firstVoxel, int64_t voxels) {
+  const size_t voxelBytes = bytesPerVoxel(payload.type) * size_t(volume.channelCount());
+  forEachPieceOfFile(payload, voxelBytes, voxels, [&](std::span<const uint8_t> bytes, int64_t first) {
+    decodeInterleaved(volume, bytes, payload.type, payload.bigEndian, firstVoxel + first);
+  });
+}
+
+void decodeChannelFromFile(Volume& volume, int channel, const RawPayload& payload, int64_t firstVoxel,
+                           int64_t voxels) {
+  forEachPieceOfFile(payload, bytesPerVoxel(payload.type), voxels, [&](std::span<const uint8_t> bytes, int64_t first) {
+    decodeChannel(volume, channel, bytes, payload.type, payload.bigEndian, firstVoxel + first);
   });
 }
 

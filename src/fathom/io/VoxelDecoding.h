@@ -1,6 +1,7 @@
 #pragma once
 // Turning a block of stored voxels into the float channels of a Volume, shared by every reader.
 #include <cstdint>
+#include <filesystem>
 #include <span>
 #include <string>
 
@@ -26,6 +27,22 @@ void decodeInterleaved(Volume& volume, std::span<const uint8_t> bytes, VoxelType
 // `bytes` hold `count` values of one channel, written from voxel `firstVoxel` on.
 void decodeChannel(Volume& volume, int channel, std::span<const uint8_t> bytes, VoxelType type, bool bigEndian,
                    int64_t firstVoxel = 0);
+
+// Raw stored voxels in a file, from byte `offset` on (NRRD, MetaImage, NIfTI, raw).
+struct RawPayload {
+  std::filesystem::path path;
+  uint64_t offset = 0;
+  VoxelType type = VoxelType::U8;
+  bool bigEndian = false;
+};
+
+// decodeInterleaved and decodeChannel, read straight from the file: `voxels` voxels (of all
+// channels, or of `channel`) into the volume from voxel `firstVoxel` on. Pieces of 1 MiB are read
+// and decoded in parallel, so the payload is never held whole and the volume's pages are first
+// touched by every thread. A file shorter than that is an InputError naming it.
+void decodeInterleavedFromFile(Volume& volume, const RawPayload& payload, int64_t firstVoxel, int64_t voxels);
+void decodeChannelFromFile(Volume& volume, int channel, const RawPayload& payload, int64_t firstVoxel,
+                           int64_t voxels);
 
 // Multiplies by `slope` and adds `intercept` in every channel.
 void applyRescale(Volume& volume, double slope, double intercept);

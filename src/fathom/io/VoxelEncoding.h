@@ -1,15 +1,21 @@
 #pragma once
-// The writers' side of VoxelDecoding: a Volume's channels as little-endian float32 bytes.
+// The writers' side of VoxelDecoding: a Volume's channels as little-endian float32 bytes, handed
+// over in pieces so that no writer makes a volume-sized copy. A channel on a little-endian host is
+// handed over as its own memory; interleaving several channels (or swapping bytes) fills pieces of
+// one reused buffer, in parallel.
 #include <cstdint>
-#include <vector>
+#include <functional>
+#include <span>
 
 #include "fathom/volume/Volume.h"
 
 namespace fathom {
 
+using BytesConsumer = std::function<void(std::span<const uint8_t>)>;
+
 // Voxel after voxel, channels fastest (NRRD, MetaImage).
-std::vector<uint8_t> interleavedFloatBytes(const Volume& volume);
+void forEachInterleavedFloatPiece(const Volume& volume, const BytesConsumer& consume);
 // Channel after channel (NIfTI's 4th dimension).
-std::vector<uint8_t> planarFloatBytes(const Volume& volume);
+void forEachPlanarFloatPiece(const Volume& volume, const BytesConsumer& consume);
 
 }  // namespace fathom

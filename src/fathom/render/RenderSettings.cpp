@@ -95,7 +95,7 @@ const SettingTable<ColoringSettings>& coloringSettingsTable() {
               }),
       setting(&C::rangeRule,
               withFlag(choice("range_rule", {"auto", "file", "minmax"},
-                              "the colormap's ends when `range` is not given: auto = from the background level plus 3 noise "
+                              "the colormap's ends when `range` is not given: auto = from the background level plus 2.5 noise "
                               "deviations (where the default opacity starts) to the 99.9th percentile, file = the file's "
                               "display range (else auto), minmax = the source channel's minimum .. maximum (see Defaults)"),
                        "range-rule")),

@@ -16,15 +16,15 @@ Volume::Volume(Grid grid, int channelCount, VoxelType storedType)
                                   "volume");
   checkAllocation(bytes, "volume of " + std::to_string(grid_.dims.x) + "x" + std::to_string(grid_.dims.y) + "x" +
                              std::to_string(grid_.dims.z) + "x" + std::to_string(channelCount));
-  channels_.resize(size_t(channelCount));
-  for (auto& channel : channels_) assignLarge(channel, size_t(grid_.voxelCount()));
+  channels_.reserve(size_t(channelCount));
+  for (int channel = 0; channel < channelCount; ++channel) channels_.emplace_back(size_t(grid_.voxelCount()));
 }
 
 std::span<float> Volume::channel(int index) {
   if (index < 0 || index >= channelCount())
     throw ParameterError("channel " + std::to_string(index) + " does not exist (the volume has " +
                          std::to_string(channelCount()) + ")");
-  return channels_[size_t(index)];
+  return {channels_[size_t(index)].data(), channels_[size_t(index)].size()};
 }
 
 std::span<const float> Volume::channel(int index) const {
@@ -32,12 +32,12 @@ std::span<const float> Volume::channel(int index) const {
 }
 
 Volume Volume::extractChannel(int index) const {
-  auto source = channel(index);
+  (void)channel(index);  // a channel that does not exist is a ParameterError
   Volume result;
   result.grid_ = grid_;
   result.storedType_ = storedType_;
   result.metadata = metadata;
-  result.channels_.emplace_back(source.begin(), source.end());
+  result.channels_.push_back(channels_[size_t(index)]);
   return result;
 }
 

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "fathom/core/Memory.h"
 #include "fathom/volume/Block.h"
 #include "fathom/volume/Grid.h"
 #include "fathom/volume/VoxelType.h"
@@ -52,7 +53,7 @@ class Volume {
  private:
   Grid grid_;
   VoxelType storedType_ = VoxelType::F32;
-  std::vector<std::vector<float>> channels_;
+  std::vector<ZeroedFloats> channels_;
 };
 
 }  // namespace fathom
