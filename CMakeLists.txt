@@ -63,6 +63,8 @@ pkg_check_modules(DEFLATE REQUIRED IMPORTED_TARGET libdeflate)
 
 # One library; every front end (the command today, the browser server and bindings later) links it.
 file(GLOB_RECURSE FATHOM_SOURCES CONFIGURE_DEPENDS src/fathom/*.cpp)
+# GDCM's code is not in the library: it runs in the helper process fathom-dicom (io/DicomReader.h).
+list(FILTER FATHOM_SOURCES EXCLUDE REGEX "/src/fathom/io/gdcm/")
 # The explorer's page (ui/) is compiled into the library, so the server needs no files at run time.
 file(GLOB_RECURSE FATHOM_UI_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/ui/*)
 set(FATHOM_UI_SOURCE ${CMAKE_BINARY_DIR}/generated/UiAssetData.cpp)
@@ -76,15 +78,27 @@ target_include_directories(fathom PUBLIC src)
 target_link_libraries(fathom
   PUBLIC TBB::tbb Threads::Threads
   PRIVATE ZLIB::ZLIB BZip2::BZip2 PNG::PNG JPEG::JPEG TIFF::TIFF nlohmann_json::nlohmann_json
-          pugixml::pugixml gdcmMSFF gdcmDSED gdcmCommon PkgConfig::HTTPLIB
+          pugixml::pugixml PkgConfig::HTTPLIB
           PkgConfig::BLOSC PkgConfig::ZSTD PkgConfig::DEFLATE)
-target_include_directories(fathom PRIVATE ${GDCM_INCLUDE_DIRS})
+
+# The DICOM reader's process: GDCM aborts on some damaged files, and loads its dictionaries at
+# start-up (30 ms) in every process that links it; fathom starts this one only to read DICOM.
+file(GLOB FATHOM_GDCM_SOURCES CONFIGURE_DEPENDS src/fathom/io/gdcm/*.cpp)
+add_library(fathom_gdcm STATIC ${FATHOM_GDCM_SOURCES})
+target_link_libraries(fathom_gdcm PUBLIC fathom PRIVATE gdcmMSFF gdcmDSED gdcmCommon nlohmann_json::nlohmann_json)
+target_include_directories(fathom_gdcm PRIVATE ${GDCM_INCLUDE_DIRS})
+add_executable(fathom_dicom apps/fathom-dicom/main.cpp)
+set_target_properties(fathom_dicom PROPERTIES OUTPUT_NAME fathom-dicom RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+target_link_libraries(fathom_dicom PRIVATE fathom_gdcm)
+# Beside the executable is where the library looks first; the build's own copy is the fallback.
+target_compile_definitions(fathom PRIVATE FATHOM_DICOM_HELPER_BUILT="$<TARGET_FILE:fathom_dicom>")
 
 file(GLOB_RECURSE FATHOM_APP_SOURCES CONFIGURE_DEPENDS apps/fathom/*.cpp)
 add_executable(fathom_app ${FATHOM_APP_SOURCES})
 set_target_properties(fathom_app PROPERTIES OUTPUT_NAME fathom RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 target_link_libraries(fathom_app PRIVATE fathom CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_include_directories(fathom_app PRIVATE apps/fathom)
+add_dependencies(fathom_app fathom_dicom)
 
 if(FATHOM_BUILD_TESTS)
   enable_testing()

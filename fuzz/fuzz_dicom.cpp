@@ -1,6 +1,7 @@
 // libFuzzer entry for DICOM files: fathom's structure walk, then GDCM (which reads only from a
-// file or stream), through readVolume as a user's file goes. GDCM aborts on some damaged files;
-// an abort here is a finding the walk must learn to refuse first.
+// file or stream), as the helper process fathom-dicom reads a user's file. GDCM aborts on some
+// damaged files; an abort here is a finding the walk must learn to refuse first (the helper's
+// process would end with it, and the user would get a refusal without the walk's reason).
 #include <unistd.h>
 
 #include <cstddef>
@@ -10,7 +11,7 @@
 #include <string>
 
 #include "fathom/core/Error.h"
-#include "fathom/io/VolumeIO.h"
+#include "fathom/io/gdcm/GdcmSeriesReader.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   static const std::filesystem::path path =
@@ -20,7 +21,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     file.write(reinterpret_cast<const char*>(data), std::streamsize(size));
   }
   try {
-    fathom::readVolume(path);
+    fathom::readDicomSeriesWithGdcm({path}, path.string(), "");
   } catch (const fathom::Error&) {
   }
   return 0;

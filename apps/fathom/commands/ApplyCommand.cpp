@@ -1,10 +1,7 @@
 // fathom apply IN -o OUT [--step NAME[:key=value,...]]... [--tf TF.json] [--eval MODE] [--memory M]
 //              [--channel C] [--stats] [--force]
 // Evaluates the chain (pipeline/ApplyChain.h streams it slab by slab) and writes the float32
-// result, with a progress bar on a terminal.
-#include <unistd.h>
-
-#include <chrono>
+// result, with progress bars on a terminal for what takes longer than a second.
 #include <cstdio>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -12,6 +9,7 @@
 #include "commands/CommandLine.h"
 #include "commands/Commands.h"
 #include "commands/Interrupts.h"
+#include "commands/ProgressBar.h"
 #include "fathom/core/Error.h"
 #include "fathom/io/OutputFile.h"
 #include "fathom/document/TransferFunction.h"
@@ -34,29 +32,6 @@ struct ApplyArgs {
   std::string compress = "none";
 };
 
-// One line on a terminal, nothing otherwise.
-class Progress {
- public:
-  explicit Progress(std::string label) : label_(std::move(label)), enabled_(isatty(STDERR_FILENO) == 1) {}
-  ~Progress() {
-    if (enabled_ && shown_) std::fprintf(stderr, "\n");
-  }
-  void update(double fraction) {
-    if (!enabled_) return;
-    const int width = 30;
-    int filled = int(fraction * width + 0.5);
-    std::fprintf(stderr, "\r%s [%s%s] %3d%%", label_.c_str(), std::string(size_t(filled), '#').c_str(),
-                 std::string(size_t(width - filled), '.').c_str(), int(fraction * 100 + 0.5));
-    std::fflush(stderr);
-    shown_ = true;
-  }
-
- private:
-  std::string label_;
-  bool enabled_;
-  bool shown_ = false;
-};
-
 int runApply(const ApplyArgs& args) {
   EvaluationMode mode = evaluationModeFromString(args.mode);
   TransferFunction tf;
@@ -74,12 +49,12 @@ int runApply(const ApplyArgs& args) {
   if (!args.memory.empty()) options.memoryBudget = parseMemorySize(args.memory);
   if (args.channel >= 0) options.channels = {args.channel};
   const bool severalChannels = args.channel < 0 && volume->channelCount() > 1;
-  std::unique_ptr<Progress> progress;
+  std::unique_ptr<ProgressBar> progress;
   int shownChannel = -1;
   options.progress = [&](int channel, double fraction) {
     if (channel != shownChannel) {
       progress.reset();  // ends the previous channel's line
-      progress = std::make_unique<Progress>(severalChannels ? "channel " + std::to_string(channel) : std::string("applying"));
+      progress = std::make_unique<ProgressBar>(severalChannels ? "channel " + std::to_string(channel) : std::string("applying"));
       shownChannel = channel;
     }
     progress->update(fraction);
@@ -98,6 +73,8 @@ int runApply(const ApplyArgs& args) {
   WriteOptions writeOptions;
   writeOptions.overwrite = args.force;
   writeOptions.compression = compressionFromFlag(args.compress);
+  ProgressBar writing("writing " + args.output);
+  writeOptions.progress = [&](double fraction) { writing.update(fraction); };
   writeVolume(applied.output, args.output, writeOptions);
 
   if (args.stats) {

@@ -7,6 +7,7 @@
 #include "commands/CommandLine.h"
 #include "commands/Commands.h"
 #include "commands/Interrupts.h"
+#include "commands/ProgressBar.h"
 #include "fathom/core/Error.h"
 #include "fathom/io/OutputFile.h"
 
@@ -44,7 +45,10 @@ int runConvert(const ConvertArgs& args) {
   }
   options.compression = compressionFromFlag(args.compress);
   removePartialFilesOnInterrupt(args.output);
-  writeVolume(args.input.read(), args.output, options);
+  Volume volume = args.input.read();
+  ProgressBar writing("writing " + args.output);
+  options.progress = [&](double fraction) { writing.update(fraction); };
+  writeVolume(volume, args.output, options);
   return 0;
 }
 

@@ -1,299 +1,252 @@
 #include "fathom/io/DicomReader.h"
 
-#include <gdcmImage.h>
-#include <gdcmImageReader.h>
-#include <gdcmReader.h>
-#include <gdcmStringFilter.h>
-#include <gdcmTrace.h>
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
-#include <algorithm>
-#include <cmath>
-#include <array>
-#include <map>
+#include <nlohmann/json.hpp>
+
+#include <cerrno>
+#include <cstring>
 #include <optional>
-#include <sstream>
+#include <utility>
 
 #include "fathom/core/Error.h"
-#include "fathom/core/Memory.h"
-#include "fathom/io/DicomStructure.h"
-#include "fathom/io/FileBytes.h"
-#include "fathom/io/HeaderText.h"
 #include "fathom/io/VoxelDecoding.h"
+
+extern char** environ;
 
 namespace fathom {
 namespace {
 
-struct SliceInfo {
-  std::filesystem::path path;
-  std::string series;
-  std::string description;
-  bool hasPosition = false;
-  std::array<double, 3> position{0, 0, 0};
-  std::array<double, 6> orientation{1, 0, 0, 0, 1, 0};
-  int64_t instance = 0;
-  double projection = 0;
+std::filesystem::path helperPath() {
+  if (const char* chosen = std::getenv("FATHOM_DICOM_HELPER"); chosen && *chosen) return chosen;
+  std::error_code error;
+  const auto beside = std::filesystem::read_symlink("/proc/self/exe", error).parent_path() / "fathom-dicom";
+  if (!error && std::filesystem::exists(beside, error)) return beside;
+  return FATHOM_DICOM_HELPER_BUILT;
+}
+
+// A pipe's two ends, closed on every path out.
+struct Pipe {
+  int read = -1, write = -1;
+  Pipe() {
+    int ends[2];
+    if (::pipe2(ends, O_CLOEXEC) != 0) throw IoError(std::string("cannot start the DICOM reader: ") + std::strerror(errno));
+    read = ends[0];
+    write = ends[1];
+  }
+  ~Pipe() {
+    closeRead();
+    closeWrite();
+  }
+  void closeRead() {
+    if (read >= 0) ::close(std::exchange(read, -1));
+  }
+  void closeWrite() {
+    if (write >= 0) ::close(std::exchange(write, -1));
+  }
 };
 
-std::vector<double> numbers(const std::string& text) {
-  std::vector<double> values;
-  std::string copy = text;
-  for (char& c : copy)
-    if (c == '\\') c = ' ';
-  for (const auto& word : splitWords(copy)) {
-    char* end = nullptr;
-    double value = std::strtod(word.c_str(), &end);
-    if (end != word.c_str() && std::isfinite(value)) values.push_back(value);
+// The helper process; waited for on every path out, so none is left behind.
+class Helper {
+ public:
+  Helper(const std::filesystem::path& program, Pipe& input, Pipe& output) {
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_adddup2(&actions, input.read, STDIN_FILENO);
+    posix_spawn_file_actions_adddup2(&actions, output.write, STDOUT_FILENO);
+    posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, "/dev/null", O_WRONLY, 0);
+    posix_spawnattr_t attributes;
+    posix_spawnattr_init(&attributes);
+    // The command blocks its signals for one thread to take them (apps' Interrupts): the helper
+    // starts with none blocked, so that Ctrl-C ends it too.
+    sigset_t none;
+    sigemptyset(&none);
+    posix_spawnattr_setsigmask(&attributes, &none);
+    posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETSIGMASK);
+    std::string path = program.string();
+    char* arguments[] = {path.data(), nullptr};
+    const int failed = posix_spawn(&pid_, path.c_str(), &actions, &attributes, arguments, environ);
+    posix_spawn_file_actions_destroy(&actions);
+    posix_spawnattr_destroy(&attributes);
+    if (failed != 0)
+      throw IoError("cannot start the DICOM reader " + path + ": " + std::strerror(failed) +
+                    " (it is installed beside fathom; FATHOM_DICOM_HELPER names another)");
   }
-  return values;
+  ~Helper() {
+    if (pid_ > 0) {
+      ::kill(pid_, SIGKILL);
+      wait();
+    }
+  }
+  // The exit status, or -signal when a signal ended it.
+  int wait() {
+    int status = 0;
+    while (::waitpid(pid_, &status, 0) < 0 && errno == EINTR) {
+    }
+    pid_ = -1;
+    return WIFSIGNALED(status) ? -WTERMSIG(status) : WEXITSTATUS(status);
+  }
+
+ private:
+  pid_t pid_ = -1;
+};
+
+// Writes all of `text`; false when the helper has stopped reading. SIGPIPE is blocked in this
+// thread meanwhile (a write to a closed pipe raises it for the writing thread) and any raised
+// consumed, so a helper that died early is an error here, not the end of the process.
+bool writeAll(int descriptor, const std::string& text) {
+  sigset_t pipeSignal, previous;
+  sigemptyset(&pipeSignal);
+  sigaddset(&pipeSignal, SIGPIPE);
+  pthread_sigmask(SIG_BLOCK, &pipeSignal, &previous);
+  bool complete = true;
+  for (size_t done = 0; done < text.size();) {
+    const ssize_t written = ::write(descriptor, text.data() + done, text.size() - done);
+    if (written < 0 && errno == EINTR) continue;
+    if (written <= 0) {
+      complete = false;
+      break;
+    }
+    done += size_t(written);
+  }
+  const timespec now{0, 0};
+  while (sigtimedwait(&pipeSignal, nullptr, &now) > 0) {
+  }
+  pthread_sigmask(SIG_SETMASK, &previous, nullptr);
+  return complete;
 }
 
-bool hasDicomMagic(const std::filesystem::path& path) {
-  std::vector<uint8_t> prefix = readFilePrefix(path, 132);
-  return prefix.size() >= 132 && std::string_view(reinterpret_cast<const char*>(prefix.data()) + 128, 4) == "DICM";
-}
-
-// Reads the header (up to the pixel data) of one file; false when it is not DICOM.
-bool readSliceInfo(const std::filesystem::path& path, SliceInfo& info) {
-  gdcm::Reader reader;
-  reader.SetFileName(path.c_str());
-  if (!reader.ReadUpToTag(gdcm::Tag(0x7fe0, 0x0010))) return false;
-  gdcm::StringFilter filter;
-  filter.SetFile(reader.GetFile());
-  const gdcm::DataSet& dataSet = reader.GetFile().GetDataSet();
-  auto text = [&](uint16_t group, uint16_t element) {
-    gdcm::Tag tag(group, element);
-    return dataSet.FindDataElement(tag) ? std::string(trim(filter.ToString(tag))) : std::string();
-  };
-  info.path = path;
-  info.series = text(0x0020, 0x000e);
-  info.description = text(0x0008, 0x103e);
-  std::vector<double> position = numbers(text(0x0020, 0x0032));
-  if (position.size() == 3) {
-    info.hasPosition = true;
-    std::copy(position.begin(), position.end(), info.position.begin());
+// Reads exactly `size` bytes; false at an early end.
+bool readAll(int descriptor, void* data, size_t size) {
+  auto* bytes = static_cast<char*>(data);
+  while (size > 0) {
+    const ssize_t got = ::read(descriptor, bytes, size);
+    if (got < 0 && errno == EINTR) continue;
+    if (got <= 0) return false;
+    bytes += got;
+    size -= size_t(got);
   }
-  std::vector<double> orientation = numbers(text(0x0020, 0x0037));
-  if (orientation.size() == 6) std::copy(orientation.begin(), orientation.end(), info.orientation.begin());
-  std::vector<double> instance = numbers(text(0x0020, 0x0013));
-  if (!instance.empty()) info.instance = int64_t(instance[0]);
   return true;
 }
 
-// Slices sorted along the normal must be evenly spaced: two at one position (a duplicate file)
-// or one gap wider than the others (a missing slice) would give the stack a wrong geometry.
-void checkSliceSpacing(const std::vector<SliceInfo>& slices, const std::string& name) {
-  if (slices.size() < 2) return;
-  double smallest = INFINITY, largest = 0;
-  size_t widest = 1;
-  for (size_t index = 1; index < slices.size(); ++index) {
-    const double gap = slices[index].projection - slices[index - 1].projection;
-    if (std::abs(gap) < 1e-6)
-      throw InputError(name + ": DICOM slices " + slices[index - 1].path.filename().string() + " and " +
-                       slices[index].path.filename().string() + " share one position; the series cannot be stacked");
-    if (gap > largest) largest = gap, widest = index;
-    smallest = std::min(smallest, gap);
+std::optional<std::string> readLine(int descriptor, size_t limit) {
+  std::string line;
+  char c = 0;
+  while (line.size() < limit) {
+    const ssize_t got = ::read(descriptor, &c, 1);
+    if (got < 0 && errno == EINTR) continue;
+    if (got <= 0) return std::nullopt;
+    if (c == '\n') return line;
+    line += c;
   }
-  if (largest > 1.5 * smallest)
-    throw InputError(name + ": DICOM slice positions are not evenly spaced (" + std::to_string(largest) + " mm between " +
-                     slices[widest - 1].path.filename().string() + " and " + slices[widest].path.filename().string() +
-                     ", " + std::to_string(smallest) + " mm elsewhere): a slice may be missing");
+  return std::nullopt;
 }
 
-VoxelType dicomType(const gdcm::PixelFormat& format, const std::string& file) {
-  switch (format.GetScalarType()) {
-    case gdcm::PixelFormat::UINT8: return VoxelType::U8;
-    case gdcm::PixelFormat::INT8: return VoxelType::I8;
-    case gdcm::PixelFormat::UINT12:
-    case gdcm::PixelFormat::UINT16: return VoxelType::U16;
-    case gdcm::PixelFormat::INT12:
-    case gdcm::PixelFormat::INT16: return VoxelType::I16;
-    case gdcm::PixelFormat::UINT32: return VoxelType::U32;
-    case gdcm::PixelFormat::INT32: return VoxelType::I32;
-    case gdcm::PixelFormat::FLOAT32: return VoxelType::F32;
-    case gdcm::PixelFormat::FLOAT64: return VoxelType::F64;
-    default: throw UnsupportedError(file + ": DICOM pixel format " + std::string(format.GetScalarTypeAsString()) + " is not supported");
-  }
+[[noreturn]] void rethrow(const nlohmann::json& failure) {
+  const std::string kind = failure.value("kind", "");
+  const std::string message = failure.value("message", "the DICOM reader failed");
+  if (kind == "unsupported") throw UnsupportedError(message);
+  if (kind == "input") throw InputError(message);
+  if (kind == "io") throw IoError(message);
+  if (kind == "memory") throw OutOfMemoryError(message);
+  if (kind == "parameter") throw ParameterError(message);
+  throw Error(message);
 }
 
-std::array<double, 3> cross(const std::array<double, 6>& o) {
-  return {o[1] * o[5] - o[2] * o[4], o[2] * o[3] - o[0] * o[5], o[0] * o[4] - o[1] * o[3]};
+std::string signalName(int signal) {
+  const char* description = strsignal(signal);
+  return description ? description : "signal " + std::to_string(signal);
+}
+
+Volume volumeFromHeader(const nlohmann::json& header, const std::string& name) {
+  Grid grid;
+  const auto& dims = header.at("dims");
+  grid.dims = {dims.at(0).get<int64_t>(), dims.at(1).get<int64_t>(), dims.at(2).get<int64_t>()};
+  for (int axis = 0; axis < 3; ++axis) {
+    grid.spacing[axis] = header.at("spacing").at(size_t(axis)).get<double>();
+    grid.origin[axis] = header.at("origin").at(size_t(axis)).get<double>();
+  }
+  for (size_t index = 0; index < 9; ++index) grid.direction[index] = header.at("direction").at(index).get<double>();
+  grid.unit = header.value("unit", "");
+  Volume volume = allocateVolume(grid, header.at("channels").get<int>(),
+                                 voxelTypeFromString(header.at("type").get<std::string>()), name);
+  for (const auto& [key, value] : header.at("metadata").items()) volume.metadata[key] = value.get<std::string>();
+  return volume;
 }
 
 }  // namespace
 
+nlohmann::json dicomVolumeHeader(const Volume& volume) {
+  const Grid& grid = volume.grid();
+  nlohmann::json metadata = nlohmann::json::object();
+  for (const auto& [key, value] : volume.metadata) metadata[key] = value;
+  return {{"ok", true},
+          {"dims", {grid.dims.x, grid.dims.y, grid.dims.z}},
+          {"spacing", {grid.spacing.x, grid.spacing.y, grid.spacing.z}},
+          {"origin", {grid.origin.x, grid.origin.y, grid.origin.z}},
+          {"direction", grid.direction},
+          {"unit", grid.unit},
+          {"channels", volume.channelCount()},
+          {"type", std::string(toString(volume.storedType()))},
+          {"metadata", metadata}};
+}
+
+nlohmann::json dicomFailure(const std::exception& error) {
+  // Most derived first: UnsupportedError is an InputError.
+  const char* kind = dynamic_cast<const UnsupportedError*>(&error)   ? "unsupported"
+                     : dynamic_cast<const InputError*>(&error)       ? "input"
+                     : dynamic_cast<const IoError*>(&error)          ? "io"
+                     : dynamic_cast<const OutOfMemoryError*>(&error) ? "memory"
+                     : dynamic_cast<const ParameterError*>(&error)   ? "parameter"
+                                                                     : "internal";
+  return {{"ok", false}, {"kind", kind}, {"message", error.what()}};
+}
+
 Volume readDicomSeries(const std::vector<std::filesystem::path>& files, const std::string& name,
                        const std::string& series) {
-  // GDCM reports through a process-wide trace that prints to stderr; fathom reports through its
-  // exceptions instead.
-  gdcm::Trace::SetWarning(false);
-  gdcm::Trace::SetError(false);
-  gdcm::Trace::SetDebug(false);
-
-  std::map<std::string, std::vector<SliceInfo>> bySeries;
-  for (const auto& path : files) {
-    SliceInfo info;
-    bool magic = hasDicomMagic(path);
-    // GDCM aborts the process on some damaged files; only files whose structure holds reach it.
-    const DicomStructure structure = checkDicomStructure(path);
-    if (structure.verdict == DicomStructure::Verdict::Damaged)
-      throw InputError(path.string() + ": damaged DICOM file: " + structure.problem);
-    bool ok = false;
-    try {
-      ok = structure.verdict == DicomStructure::Verdict::Sound && readSliceInfo(path, info);
-    } catch (const std::exception&) {
-      ok = false;
-    }
-    if (!ok) {
-      if (magic) throw InputError(path.string() + ": unreadable DICOM file (damaged or truncated header)");
-      // A slice file that is empty or damaged must not vanish from the series: the spacing
-      // would silently double across the gap.
-      std::string extension = path.extension().string();
-      for (char& c : extension) c = char(std::tolower(static_cast<unsigned char>(c)));
-      if (extension == ".dcm" || extension == ".dicom")
-        throw InputError(path.string() + ": not a readable DICOM file (empty or damaged" +
-                         (structure.problem.empty() ? std::string() : ": " + structure.problem) + "), in a DICOM series");
-      continue;  // not DICOM: licence files, CSVs and the like sit next to slices
-    }
-    bySeries[info.series].push_back(std::move(info));
+  std::string request = name + "\n" + series + "\n";
+  for (const auto& file : files) {
+    const std::string text = file.string();
+    if (text.find('\n') != std::string::npos)
+      throw InputError(name + ": a file name holds a line break, which the DICOM reader cannot be given");
+    request += text + "\n";
   }
-  if (bySeries.empty()) throw InputError(name + ": holds no readable DICOM files");
-  std::vector<SliceInfo> slices;
-  if (bySeries.size() == 1) {
-    slices = bySeries.begin()->second;
-  } else {
-    std::vector<std::string> uids;
-    for (const auto& [uid, list] : bySeries) uids.push_back(uid);
-    if (!series.empty()) {
-      auto found = bySeries.find(series);
-      if (found == bySeries.end() && std::all_of(series.begin(), series.end(), ::isdigit) && series.size() < 6) {
-        size_t index = std::stoul(series);
-        if (index < uids.size()) found = bySeries.find(uids[index]);
-      }
-      if (found == bySeries.end()) throw ParameterError(name + ": no DICOM series '" + series + "' in the folder");
-      slices = found->second;
-    } else {
-      std::string list;
-      for (size_t index = 0; index < uids.size(); ++index) {
-        const auto& first = bySeries[uids[index]].front();
-        list += (index ? "; " : "") + std::to_string(index) + ": " + (uids[index].empty() ? "(no UID)" : uids[index]) +
-                " (" + std::to_string(bySeries[uids[index]].size()) + " files" +
-                (first.description.empty() ? "" : ", " + first.description) + ")";
-      }
-      throw InputError(name + ": holds " + std::to_string(uids.size()) + " DICOM series, choose one with --series: " + list);
-    }
+  Pipe input, output;
+  Helper helper(helperPath(), input, output);
+  input.closeRead();
+  output.closeWrite();
+  const bool sent = writeAll(input.write, request);
+  input.closeWrite();
+  auto died = [&]() -> InputError {
+    const int status = helper.wait();
+    if (status < 0)
+      return InputError(name + ": the DICOM library (GDCM) stopped while reading it (" + signalName(-status) +
+                        "): the file is damaged in a way fathom's checks do not catch");
+    return InputError(name + ": the DICOM reader ended without an answer (exit status " + std::to_string(status) + ")");
+  };
+  const std::optional<std::string> line = readLine(output.read, size_t(64) << 20);
+  if (!line || !sent) throw died();
+  nlohmann::json header;
+  try {
+    header = nlohmann::json::parse(*line);
+  } catch (const nlohmann::json::exception&) {
+    throw died();
   }
-
-  // Sort by position along the slice normal (instance number when positions are missing).
-  std::array<double, 3> normal = cross(slices.front().orientation);
-  bool positioned = std::all_of(slices.begin(), slices.end(), [](const SliceInfo& s) { return s.hasPosition; });
-  for (auto& slice : slices)
-    slice.projection = slice.position[0] * normal[0] + slice.position[1] * normal[1] + slice.position[2] * normal[2];
-  std::stable_sort(slices.begin(), slices.end(), [&](const SliceInfo& a, const SliceInfo& b) {
-    return positioned ? a.projection < b.projection : a.instance < b.instance;
-  });
-  if (positioned) checkSliceSpacing(slices, name);
-
-  Grid grid;
-  VoxelType type = VoxelType::U16;
-  int samples = 1;
-  std::optional<Volume> volume;
-  int64_t framesPerFile = 1;
-  std::vector<char> buffer;
-  for (size_t index = 0; index < slices.size(); ++index) {
-    const std::string file = slices[index].path.string();
-    gdcm::ImageReader reader;
-    reader.SetFileName(slices[index].path.c_str());
-    bool read = false;
-    try {
-      read = reader.Read();
-    } catch (const std::exception&) {
-      read = false;
-    }
-    if (!read) throw InputError(file + ": cannot decode the DICOM pixel data");
-    const gdcm::Image& image = reader.GetImage();
-    const unsigned int* dims = image.GetDimensions();
-    int64_t width = dims[0], height = dims[1], frames = image.GetNumberOfDimensions() > 2 ? std::max(1u, dims[2]) : 1;
-    const gdcm::PixelFormat& format = image.GetPixelFormat();
-    if (index == 0) {
-      type = dicomType(format, file);
-      samples = format.GetSamplesPerPixel();
-      if (samples < 1 || samples > 4) throw UnsupportedError(file + ": DICOM with " + std::to_string(samples) + " samples per pixel");
-      framesPerFile = frames;
-      if (frames > 1 && slices.size() > 1)
-        throw UnsupportedError(name + ": a series of multi-frame DICOM files is not supported");
-      grid.dims = {width, height, frames > 1 ? frames : int64_t(slices.size())};
-      const double* spacing = image.GetSpacing();
-      grid.spacing = {spacing[0] > 0 ? spacing[0] : 1.0, spacing[1] > 0 ? spacing[1] : 1.0,
-                      spacing[2] > 0 ? spacing[2] : 1.0};
-      const auto& o = slices[0].orientation;
-      grid.direction = {o[0], o[3], normal[0], o[1], o[4], normal[1], o[2], o[5], normal[2]};
-      if (frames > 1) {
-        const double* cosines = image.GetDirectionCosines();
-        std::array<double, 6> fromImage{cosines[0], cosines[1], cosines[2], cosines[3], cosines[4], cosines[5]};
-        auto n = cross(fromImage);
-        grid.direction = {fromImage[0], fromImage[3], n[0], fromImage[1], fromImage[4], n[1], fromImage[2], fromImage[5], n[2]};
-        const double* origin = image.GetOrigin();
-        grid.origin = {origin[0], origin[1], origin[2]};
-      } else {
-        grid.origin = {slices[0].position[0], slices[0].position[1], slices[0].position[2]};
-      }
-      if (slices.size() > 1 && positioned) {
-        double extent = slices.back().projection - slices.front().projection;
-        double step = extent / double(slices.size() - 1);
-        if (std::abs(step) > 1e-6) grid.spacing.z = std::abs(step);
-        else throw InputError(name + ": DICOM slices share one position; the series cannot be stacked");
-      }
-      grid.unit = "mm";
-    } else if (width != grid.dims.x || height != grid.dims.y || dicomType(format, file) != type ||
-               format.GetSamplesPerPixel() != samples) {
-      throw InputError(file + ": slice is " + std::to_string(width) + " x " + std::to_string(height) + " " +
-                       std::string(toString(dicomType(format, file))) + ", the first slice is " +
-                       std::to_string(grid.dims.x) + " x " + std::to_string(grid.dims.y) + " " +
-                       std::string(toString(type)));
-    }
-    uint64_t expected = payloadBytes({width, height, frames}, samples, type, file);
-    // Native (unencapsulated) pixel data must claim every byte the dimensions promise; that the
-    // claimed bytes are in the file checkDicomStructure has made sure (GDCM zero-fills a cut-off
-    // element). YBR_FULL_422 stores two bytes per pixel for three samples.
-    if (!image.GetTransferSyntax().IsEncapsulated()) {
-      const gdcm::DataSet& dataSet = reader.GetFile().GetDataSet();
-      const gdcm::Tag pixelTag(0x7fe0, 0x0010);
-      const gdcm::ByteValue* pixels = dataSet.FindDataElement(pixelTag) ? dataSet.GetDataElement(pixelTag).GetByteValue() : nullptr;
-      const bool subsampled = image.GetPhotometricInterpretation() == gdcm::PhotometricInterpretation::YBR_FULL_422;
-      requirePayload(pixels ? uint64_t(pixels->GetLength()) : 0, subsampled ? expected / 3 * 2 : expected, file);
-    }
-    uint64_t length = image.GetBufferLength();
-    requirePayload(length, expected, file);
-    checkAllocation(length, file);
-    if (!volume) volume = allocateVolume(grid, samples, type, name);
-    buffer.resize(size_t(length));
-    if (!image.GetBuffer(buffer.data())) throw InputError(file + ": cannot decode the DICOM pixel data");
-    std::span<const uint8_t> bytes(reinterpret_cast<const uint8_t*>(buffer.data()), size_t(expected));
-    int64_t first = int64_t(index) * width * height;
-    if (samples > 1 && image.GetPlanarConfiguration() == 1) {
-      uint64_t planeBytes = expected / uint64_t(samples);
-      for (int sample = 0; sample < samples; ++sample)
-        decodeChannel(*volume, sample, bytes.subspan(size_t(planeBytes) * size_t(sample), size_t(planeBytes)), type,
-                      hostIsBigEndian(), first);
-    } else {
-      decodeInterleaved(*volume, bytes, type, hostIsBigEndian(), first);
-    }
-    double slope = image.GetSlope(), intercept = image.GetIntercept();
-    if ((slope != 1.0 || intercept != 0.0) && std::isfinite(slope) && std::isfinite(intercept)) {
-      for (int channel = 0; channel < samples; ++channel) {
-        auto values = volume->channel(channel).subspan(size_t(first), size_t(width * height * frames));
-        for (float& value : values) value = float(double(value) * slope + intercept);
-      }
-      volume->metadata["dicom.rescale"] = "slope " + std::to_string(slope) + ", intercept " + std::to_string(intercept);
-    }
+  if (!header.value("ok", false)) {
+    helper.wait();
+    rethrow(header);
   }
-  (void)framesPerFile;
-  volume->metadata["format"] = "DICOM";
-  volume->metadata["space"] = "LPS";
-  volume->metadata["dicom.series"] = slices.front().series;
-  if (!slices.front().description.empty()) volume->metadata["dicom.description"] = slices.front().description;
-  volume->metadata["dicom.files"] = std::to_string(slices.size());
-  return std::move(*volume);
+  Volume volume = volumeFromHeader(header, name);
+  for (int channel = 0; channel < volume.channelCount(); ++channel)
+    if (!readAll(output.read, volume.channel(channel).data(), volume.channel(channel).size_bytes())) throw died();
+  if (const int status = helper.wait(); status != 0) {
+    throw InputError(name + ": the DICOM reader ended with exit status " + std::to_string(status));
+  }
+  return volume;
 }
 
 }  // namespace fathom

@@ -89,7 +89,7 @@ const std::vector<FormatInfo>& table() {
        .trustExtension = true,
        .read = [](const Path& path, const ReadOptions&) { return readNrrd(path); },
        .write = [](const Volume& volume, const Path& temporary, const Path& target,
-                   const WriteOptions& options) { writeNrrd(volume, temporary, target, deflateLevel(options.compression)); },
+                   const WriteOptions& options) { writeNrrd(volume, temporary, target, deflateLevel(options.compression), options.progress); },
        .writeExtensions = {".nrrd"},
        .compression = "gzip (with --compress)",
        .keeps = {.spacing = true, .origin = true, .orientation = true, .channels = true, .unit = true}},
@@ -104,7 +104,7 @@ const std::vector<FormatInfo>& table() {
        // .mhd writes its data beside the header, under the same no-clobber rule as the header.
        .write = [](const Volume& volume, const Path& temporary, const Path& target,
                    const WriteOptions& options) {
-         writeMetaImage(volume, temporary, target, deflateLevel(options.compression), options.overwrite);
+         writeMetaImage(volume, temporary, target, deflateLevel(options.compression), options.overwrite, options.progress);
        },
        .writeExtensions = {".mha", ".mhd"},
        .compression = "zlib with --compress (.mhd: data in .zraw, else .raw)",
@@ -120,7 +120,8 @@ const std::vector<FormatInfo>& table() {
        // Tools tell .nii from .nii.gz by the name, so the name decides whether; the option how much.
        .write = [](const Volume& volume, const Path& temporary, const Path& target,
                    const WriteOptions& options) {
-         writeNifti(volume, temporary, endsInGz(target) ? std::max(1, deflateLevel(options.compression)) : 0);
+         writeNifti(volume, temporary, endsInGz(target) ? std::max(1, deflateLevel(options.compression)) : 0,
+                    options.progress);
        },
        .writeExtensions = {".nii", ".nii.gz"},
        .compression = "gzip when the name ends in .gz (the name decides; --compress best for level 9)",

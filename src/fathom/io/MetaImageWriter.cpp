@@ -18,7 +18,8 @@ namespace {
 // compressed; compressed, the pieces are kept, since the header states their size before them.
 class MetaImageData {
  public:
-  MetaImageData(const Volume& volume, int level, const std::string& name) : volume_(volume) {
+  MetaImageData(const Volume& volume, int level, const std::string& name, const ProgressReport& progress)
+      : volume_(volume), progress_(progress) {
     if (level <= 0) return;
     compressed_.emplace();
     ParallelDeflate deflate(ParallelDeflate::Format::Zlib, level,
@@ -27,14 +28,14 @@ class MetaImageData {
                               compressedBytes_ += piece.size();
                             },
                             name);
-    forEachInterleavedFloatPiece(volume, [&](std::span<const uint8_t> piece) { deflate.write(piece); });
+    forEachInterleavedFloatPiece(volume, [&](std::span<const uint8_t> piece) { deflate.write(piece); }, progress);
     deflate.finish();
   }
   bool compressed() const { return compressed_.has_value(); }
   uint64_t compressedBytes() const { return compressedBytes_; }
   void writeTo(FileSink& sink) const {
     if (!compressed_) {
-      forEachInterleavedFloatPiece(volume_, [&](std::span<const uint8_t> piece) { sink.write(piece); });
+      forEachInterleavedFloatPiece(volume_, [&](std::span<const uint8_t> piece) { sink.write(piece); }, progress_);
       return;
     }
     for (const auto& piece : *compressed_) sink.write(piece);
@@ -42,6 +43,7 @@ class MetaImageData {
 
  private:
   const Volume& volume_;
+  const ProgressReport& progress_;
   std::optional<std::vector<std::vector<uint8_t>>> compressed_;
   uint64_t compressedBytes_ = 0;
 };
@@ -49,9 +51,9 @@ class MetaImageData {
 }  // namespace
 
 void writeMetaImage(const Volume& volume, const std::filesystem::path& target, const std::filesystem::path& finalPath,
-                    int level, bool overwrite) {
+                    int level, bool overwrite, const ProgressReport& progress) {
   const Grid& grid = volume.grid();
-  const MetaImageData data(volume, level, finalPath.string());
+  const MetaImageData data(volume, level, finalPath.string(), progress);
   const bool compress = data.compressed();
   bool local = toLower(finalPath.extension().string()) != ".mhd";
   std::string header = "ObjectType = Image\nNDims = 3\nBinaryData = True\nBinaryDataByteOrderMSB = False\n";

@@ -60,7 +60,7 @@ void rotationToQuaternion(double r[3][3], double& qfac, double& b, double& c, do
 
 }  // namespace
 
-void writeNifti(const Volume& volume, const std::filesystem::path& target, int level) {
+void writeNifti(const Volume& volume, const std::filesystem::path& target, int level, const ProgressReport& progress) {
   const bool compress = level > 0;
   const Grid& grid = volume.grid();
   std::vector<uint8_t> header(352, 0);
@@ -112,11 +112,11 @@ void writeNifti(const Volume& volume, const std::filesystem::path& target, int l
     ParallelDeflate deflate(ParallelDeflate::Format::Gzip, level, [&](std::span<const uint8_t> piece) { sink.write(piece); },
                             target.string());
     deflate.write(header);
-    forEachPlanarFloatPiece(volume, [&](std::span<const uint8_t> piece) { deflate.write(piece); });
+    forEachPlanarFloatPiece(volume, [&](std::span<const uint8_t> piece) { deflate.write(piece); }, progress);
     deflate.finish();
   } else {
     sink.write(header);
-    forEachPlanarFloatPiece(volume, [&](std::span<const uint8_t> piece) { sink.write(piece); });
+    forEachPlanarFloatPiece(volume, [&](std::span<const uint8_t> piece) { sink.write(piece); }, progress);
   }
   sink.close();
 }

@@ -36,7 +36,7 @@ std::string joinNumbers(std::initializer_list<double> values, const char* separa
 }
 
 void writeNrrd(const Volume& volume, const std::filesystem::path& target, const std::filesystem::path& finalPath,
-               int level) {
+               int level, const ProgressReport& progress) {
   const bool compress = level > 0;
   const Grid& grid = volume.grid();
   const bool vector = volume.channelCount() > 1;
@@ -78,10 +78,10 @@ void writeNrrd(const Volume& volume, const std::filesystem::path& target, const 
   if (compress) {
     ParallelDeflate deflate(ParallelDeflate::Format::Gzip, level, [&](std::span<const uint8_t> piece) { sink.write(piece); },
                             finalPath.string());
-    forEachInterleavedFloatPiece(volume, [&](std::span<const uint8_t> piece) { deflate.write(piece); });
+    forEachInterleavedFloatPiece(volume, [&](std::span<const uint8_t> piece) { deflate.write(piece); }, progress);
     deflate.finish();
   } else {
-    forEachInterleavedFloatPiece(volume, [&](std::span<const uint8_t> piece) { sink.write(piece); });
+    forEachInterleavedFloatPiece(volume, [&](std::span<const uint8_t> piece) { sink.write(piece); }, progress);
   }
   sink.close();
 }

@@ -6,7 +6,10 @@
 #include <algorithm>
 #include <cstring>
 #include <cmath>
+#include <functional>
+#include <mutex>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -102,8 +105,9 @@ void writeJson(const fs::path& path, const json& document, const fs::path& shown
 }
 
 // One level as a Zarr v2 array in `folder` (axes c, z, y, x, or z, y, x for one channel).
+// `chunkWritten` is called after each chunk, from the thread that wrote it.
 void writeLevel(const Volume& level, const fs::path& folder, const fs::path& shownAs, const StoredType& type,
-                const WriteOptions& options, int codecLevel) {
+                const WriteOptions& options, int codecLevel, const std::function<void()>& chunkWritten) {
   fs::create_directories(folder);
   const Index3 dims = level.dims();
   const bool channels = level.channelCount() > 1;
@@ -143,7 +147,10 @@ void writeLevel(const Volume& level, const fs::path& folder, const fs::path& sho
               for (size_t byte = 0; byte < type.bytes; ++byte) raw[at + byte] = uint8_t(uint64_t(integer) >> (8 * byte));
             }
           }
-      if (empty) continue;
+      if (empty) {
+        chunkWritten();
+        continue;
+      }
       fs::path file = folder;
       if (channels) file /= std::to_string(channel);
       file = file / std::to_string(cz) / std::to_string(cy);
@@ -153,6 +160,7 @@ void writeLevel(const Volume& level, const fs::path& folder, const fs::path& sho
       const std::string shown = (shownAs / fs::relative(file, folder.parent_path())).string();
       const std::vector<uint8_t> stored = compress(options, codecLevel, std::move(raw), type.bytes, shown);
       writeFile(file, shown, {stored});
+      chunkWritten();
     }
   });
 }
@@ -186,12 +194,34 @@ void writeOmeZarr(const Volume& volume, const fs::path& folder, const fs::path& 
     axes.push_back(axis);
   }
   json datasets = json::array();
-  Volume level = volume;  // copied once; each coarser level replaces it
+  // Progress counts voxels: each level has an eighth of the one before.
+  double weights = 0, done = 0;
+  for (int index = 0; index < levels; ++index) weights += std::pow(0.125, index);
+  std::mutex progressLock;
+  // The first level is the volume itself; each coarser one replaces the one before.
+  const Volume* current = &volume;
+  std::optional<Volume> coarser;
   for (int index = 0; index < levels; ++index) {
-    if (index > 0) level = downsample(level, 2);
+    if (index > 0) {
+      Volume next = downsample(*current, 2);
+      coarser = std::move(next);
+      current = &*coarser;
+    }
+    const Volume& level = *current;
+    const Index3 dims = level.dims();
+    const int64_t chunk = options.chunkSize;
+    const double chunkWeight = std::pow(0.125, index) / weights /
+                               double(((dims.x + chunk - 1) / chunk) * ((dims.y + chunk - 1) / chunk) *
+                                      ((dims.z + chunk - 1) / chunk) * level.channelCount());
+    auto chunkWritten = [&] {
+      if (!options.progress) return;
+      std::lock_guard lock(progressLock);
+      done += chunkWeight;
+      options.progress(std::min(1.0, done));
+    };
     // Per level: the means of a coarser level are whole numbers only where the data is flat.
     writeLevel(level, folder / std::to_string(index), shownAs / std::to_string(index), chooseType(level), options,
-               codecLevel);
+               codecLevel, chunkWritten);
     const Grid& grid = level.grid();
     json scale = json::array(), translation = json::array();
     if (volume.channelCount() > 1) scale.push_back(1.0), translation.push_back(0.0);

@@ -4,6 +4,7 @@
 // InputError/UnsupportedError/IoError whose message names the file and the problem, and checks
 // sizes against the file and the available memory before allocating.
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -45,6 +46,8 @@ struct WriteOptions {
   int chunkSize = 64;
   int levels = 0;
   std::string codec = "blosc";
+  // Called with the fraction written so far (0..1), for a progress bar; may be empty.
+  std::function<void(double fraction)> progress;
 };
 
 void writeVolume(const Volume& volume, const std::filesystem::path& path, const WriteOptions& options = {});

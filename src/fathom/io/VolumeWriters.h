@@ -4,14 +4,16 @@
 #include <filesystem>
 
 #include "fathom/io/VolumeIO.h"
+#include "fathom/io/VoxelEncoding.h"
 
 namespace fathom {
 
+// `progress` (may be empty) is called with the fraction written so far.
 void writeNrrd(const Volume& volume, const std::filesystem::path& target, const std::filesystem::path& finalPath,
-               int level);
+               int level, const ProgressReport& progress);
 void writeMetaImage(const Volume& volume, const std::filesystem::path& target, const std::filesystem::path& finalPath,
-                    int level, bool overwrite);
-void writeNifti(const Volume& volume, const std::filesystem::path& target, int level);
+                    int level, bool overwrite, const ProgressReport& progress);
+void writeNifti(const Volume& volume, const std::filesystem::path& target, int level, const ProgressReport& progress);
 void writeTiffStack(const Volume& volume, const std::filesystem::path& target, int level);
 
 // The deflate level of WriteOptions::compression (0: none).

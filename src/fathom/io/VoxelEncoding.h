@@ -12,10 +12,13 @@
 namespace fathom {
 
 using BytesConsumer = std::function<void(std::span<const uint8_t>)>;
+// The fraction of the volume handed over so far, after each piece (a writer's progress bar).
+using ProgressReport = std::function<void(double fraction)>;
 
-// Voxel after voxel, channels fastest (NRRD, MetaImage).
-void forEachInterleavedFloatPiece(const Volume& volume, const BytesConsumer& consume);
-// Channel after channel (NIfTI's 4th dimension).
-void forEachPlanarFloatPiece(const Volume& volume, const BytesConsumer& consume);
+// Voxel after voxel, channels fastest (NRRD, MetaImage), in pieces of at most 8 MiB.
+void forEachInterleavedFloatPiece(const Volume& volume, const BytesConsumer& consume,
+                                  const ProgressReport& progress = {});
+// Channel after channel (NIfTI's 4th dimension), in pieces of at most 8 MiB.
+void forEachPlanarFloatPiece(const Volume& volume, const BytesConsumer& consume, const ProgressReport& progress = {});
 
 }  // namespace fathom
