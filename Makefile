@@ -34,9 +34,11 @@ bench: build
 
 # The whole test suite under AddressSanitizer and UndefinedBehaviorSanitizer (a separate build;
 # slower, so not part of make test: run before a release and after changes to memory handling).
+# -O1 -g1: line tables are all a sanitizer's report needs, and compile in half the time of -O2 -g.
 SANITIZE_BUILD ?= build-sanitize
 sanitize: deps
-	@cmake -S . -B $(SANITIZE_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFATHOM_SANITIZE=ON -DFATHOM_BUILD_BENCH=OFF \
+	@cmake -S . -B $(SANITIZE_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
+	  -DFATHOM_SANITIZE=ON -DFATHOM_BUILD_BENCH=OFF \
 	  > $(SANITIZE_BUILD).configure.log 2>&1 || (cat $(SANITIZE_BUILD).configure.log; exit 1)
 	@cmake --build $(SANITIZE_BUILD) -j $(JOBS)
 	@cd $(SANITIZE_BUILD) && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
