@@ -33,14 +33,27 @@ RangeRule rangeRuleFromName(const std::string& name) {
 
 namespace {
 
-// One pass of statistics serves the background and the range: the quantiles both read.
-enum Quantile { kP0_1, kP50, kP75, kP99_9, kP99_99 };
-const std::vector<double> kQuantileLevels{0.001, 0.5, 0.75, 0.999, 0.9999};
+// The counts of `options`' bins (an explicit range) read off an exact fine histogram: the same
+// counts computeHistogram finds, without another pass over the voxels.
+Histogram rebinned(const FineHistogram& fine, const HistogramOptions& options) {
+  Histogram histogram;
+  histogram.low = *options.low;
+  histogram.high = *options.high;
+  histogram.counts.assign(size_t(options.bins), 0.0);
+  const double scale = options.bins / (histogram.high - histogram.low);
+  for (size_t bin = 0; bin < fine.counts.size(); ++bin) {
+    const double value = fine.valueOf(bin);
+    if (value < histogram.low || value > histogram.high) continue;
+    histogram.counts[size_t(std::min(options.bins - 1, int((value - histogram.low) * scale)))] += double(fine.counts[bin]);
+  }
+  return histogram;
+}
 
+// One pass of statistics serves the background and the range: the quantiles both read.
 BackgroundEstimate backgroundOf(std::span<const float> values, const Statistics& stats) {
   BackgroundEstimate estimate;
   if (stats.count == 0) return estimate;
-  double low = stats.quantiles[kP0_1], median = stats.quantiles[kP50];
+  double low = quantileOf(stats, 0.001), median = quantileOf(stats, 0.5);
   if (!(median > low)) {
     // More than half the voxels share one value (a clipped or padded background): that is it.
     estimate.level = median;
@@ -54,7 +67,9 @@ BackgroundEstimate backgroundOf(std::span<const float> values, const Statistics&
       options.high = std::ceil(median) + 0.5;
       options.bins = int(std::clamp(options.high.value() - options.low.value(), 1.0, 512.0));
     }
-    Histogram histogram = computeHistogram(values, options);
+    Histogram histogram = stats.wholeNumbers && stats.histogram && stats.histogram->exact
+                              ? rebinned(*stats.histogram, options)
+                              : computeHistogram(values, options);
     std::vector<double> counts = smoothGaussian(histogram.counts, 1.5);
     int mode = int(std::max_element(counts.begin(), counts.end()) - counts.begin());
     estimate.level = histogram.binCenter(mode);
@@ -81,7 +96,7 @@ BackgroundEstimate backgroundOf(std::span<const float> values, const Statistics&
   if (estimate.noise == 0) {
     // A background clipped at one value (a confocal's zeros) hides its noise below the clip: the
     // darker three quarters that are not at the level show it.
-    estimate.noise = spread(stats.quantiles[kP75], estimate.level);
+    estimate.noise = spread(quantileOf(stats, 0.75), estimate.level);
   }
   return estimate;
 }
@@ -97,13 +112,17 @@ nlohmann::json toJson(const DisplayDefaults& defaults) {
 }
 
 BackgroundEstimate estimateBackground(std::span<const float> values) {
-  return backgroundOf(values, computeStatistics(values, kQuantileLevels));
+  return backgroundOf(values, computeStatistics(values, {}));
 }
 
 DisplayDefaults displayDefaults(std::span<const float> values, RangeRule rule,
                                 std::optional<std::array<double, 2>> fileRange) {
+  return displayDefaults(values, computeStatistics(values, {}), rule, fileRange);
+}
+
+DisplayDefaults displayDefaults(std::span<const float> values, const Statistics& stats, RangeRule rule,
+                                std::optional<std::array<double, 2>> fileRange) {
   DisplayDefaults defaults;
-  Statistics stats = computeStatistics(values, kQuantileLevels);
   double minimum = stats.count ? stats.min : 0, maximum = stats.count ? stats.max : 1;
   if (!(maximum > minimum)) maximum = minimum + 1;
   defaults.background = backgroundOf(values, stats);
@@ -128,8 +147,8 @@ DisplayDefaults displayDefaults(std::span<const float> values, RangeRule rule,
     defaults.rule = describe("the file's display range %g .. %g", (*fileRange)[0], (*fileRange)[1]);
     return defaults;
   }
-  double high = stats.count ? stats.quantiles[kP99_9] : maximum;
-  defaults.projectionTop = std::max(high, stats.count ? stats.quantiles[kP99_99] : maximum);
+  double high = stats.count ? quantileOf(stats, 0.999) : maximum;
+  defaults.projectionTop = std::max(high, stats.count ? quantileOf(stats, 0.9999) : maximum);
   // Objects rarer than one voxel in a thousand put the 99.9th percentile in the noise: the top
   // then goes at least well above it.
   high = std::min(maximum, std::max(high, background.level + 8 * background.noise));

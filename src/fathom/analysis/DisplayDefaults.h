@@ -14,6 +14,8 @@
 #include <string>
 
 
+#include "fathom/volume/Statistics.h"
+
 namespace fathom {
 
 struct BackgroundEstimate {
@@ -43,6 +45,9 @@ struct DisplayDefaults {
 
 // `fileRange`: the display range the file was saved with (displayRangeOf), if any.
 DisplayDefaults displayDefaults(std::span<const float> values, RangeRule rule,
+                                std::optional<std::array<double, 2>> fileRange = std::nullopt);
+// The same from statistics already computed over `values` (computeStatistics, any levels).
+DisplayDefaults displayDefaults(std::span<const float> values, const Statistics& stats, RangeRule rule,
                                 std::optional<std::array<double, 2>> fileRange = std::nullopt);
 
 // {"background", "noise", "range", "opacity_start", "rule"}: what `info --json` and the explorer say.

@@ -73,7 +73,9 @@ Histogram computeHistogram(std::span<const float> values, const HistogramOptions
   Histogram histogram;
   histogram.counts.assign(size_t(options.bins), 0.0);
   double dataLow = 0, dataHigh = 1;
-  bool any = finiteRange(values, mask, dataLow, dataHigh);
+  // A range given whole needs no pass to find the data's (the counting finds no values if none).
+  const bool wholeRangeGiven = options.low && options.high;
+  bool any = wholeRangeGiven || finiteRange(values, mask, dataLow, dataHigh);
   bool explicitRange = options.low || options.high;
   histogram.low = options.low.value_or(any ? dataLow : 0.0);
   histogram.high = options.high.value_or(any ? dataHigh : 1.0);

@@ -29,8 +29,10 @@ Statistics volumeStatistics(const Volume& volume) {
 
 nlohmann::json volumeSummary(const Volume& volume, const std::string& file, const Statistics& all) {
   std::vector<DisplayDefaults> display;
+  // One channel: the statistics of all channels are its own, computed once.
   for (int channel = 0; channel < volume.channelCount(); ++channel)
-    display.push_back(displayDefaults(volume.channel(channel), RangeRule::Auto));
+    display.push_back(volume.channelCount() == 1 ? displayDefaults(volume.channel(0), all, RangeRule::Auto)
+                                                 : displayDefaults(volume.channel(channel), RangeRule::Auto));
   return volumeSummary(volume, file, all, display);
 }
 

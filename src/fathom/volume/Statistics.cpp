@@ -112,18 +112,21 @@ Statistics computeStatistics(std::span<const float> values, std::vector<double> 
 
   // Quantiles from the fine histogram avoid copying and sorting the volume.
   stats.histogram = fineHistogram(values, stats);
-  const FineHistogram& histogram = *stats.histogram;
-  for (double level : stats.levels) {
-    double target = std::clamp(level, 0.0, 1.0) * double(moments.count - 1);
-    int64_t cumulative = 0;
-    size_t bin = 0;
-    for (; bin < histogram.counts.size(); ++bin) {
-      cumulative += histogram.counts[bin];
-      if (double(cumulative) > target) break;
-    }
-    stats.quantiles.push_back(std::min(stats.max, histogram.valueOf(std::min(bin, histogram.counts.size() - 1))));
-  }
+  for (double level : stats.levels) stats.quantiles.push_back(quantileOf(stats, level));
   return stats;
+}
+
+double quantileOf(const Statistics& stats, double level) {
+  if (stats.count == 0 || !stats.histogram) return 0.0;
+  const FineHistogram& histogram = *stats.histogram;
+  const double target = std::clamp(level, 0.0, 1.0) * double(stats.count - 1);
+  int64_t cumulative = 0;
+  size_t bin = 0;
+  for (; bin < histogram.counts.size(); ++bin) {
+    cumulative += histogram.counts[bin];
+    if (double(cumulative) > target) break;
+  }
+  return std::min(stats.max, histogram.valueOf(std::min(bin, histogram.counts.size() - 1)));
 }
 
 std::optional<double> medianDeviation(const Statistics& stats, double center, double upTo,

@@ -35,6 +35,10 @@ struct Statistics {
 Statistics computeStatistics(std::span<const float> values,
                              std::vector<double> quantileLevels = {0.01, 0.05, 0.25, 0.5, 0.75, 0.95, 0.99});
 
+// The quantile at `level` read off the statistics' fine histogram, as computeStatistics reads its
+// levels (any level, not only those asked for then); 0 without counted values.
+double quantileOf(const Statistics& stats, double level);
+
 // The median of |v - center| over the counted values v <= upTo, leaving out the values equal to
 // `excluded` when given, read off an exact fine histogram (whole numbers) and interpolated within
 // the whole deviation that holds it; empty when the histogram is not exact or `center` is not a
