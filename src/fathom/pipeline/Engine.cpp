@@ -96,13 +96,16 @@ SourceInfo Engine::sourceInfo(int channel) {
                                                                 -std::numeric_limits<float>::infinity()});
   parallelFor(0, chunks, 1, [&](int64_t begin, int64_t end) {
     for (int64_t part = begin; part < end; ++part) {
-      auto& local = ranges[size_t(part)];
+      // In locals: kept in the pair, every minimum and maximum went through memory (the compiler
+      // cannot tell the pair from the values), and this pass took 80 ms of CPU on 256^3.
+      float low = std::numeric_limits<float>::infinity(), high = -low;
       for (int64_t index = part * chunk; index < std::min<int64_t>(int64_t(values.size()), (part + 1) * chunk); ++index) {
-        float value = values[size_t(index)];
+        const float value = values[size_t(index)];
         if (!std::isfinite(value)) continue;
-        local.first = std::min(local.first, value);
-        local.second = std::max(local.second, value);
+        low = std::min(low, value);
+        high = std::max(high, value);
       }
+      ranges[size_t(part)] = {low, high};
     }
   });
   std::pair<float, float> range{std::numeric_limits<float>::infinity(), -std::numeric_limits<float>::infinity()};
