@@ -26,6 +26,7 @@ demo: build
 
 # Benchmarks (not part of the tests): each compares with its peers in the same run and prints ratios.
 bench: build
+	./scripts/bench-commands.sh
 	$(BUILD)/bench/bench_engine
 	$(BUILD)/bench/bench_serve
 	./scripts/bench-first-image.sh

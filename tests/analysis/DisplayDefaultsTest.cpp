@@ -1,12 +1,17 @@
 // The default look of a channel against stacks whose background, noise and objects are known.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
+#include <random>
+#include <vector>
 
 #include "SyntheticMicroscopy.h"
 #include "TestData.h"
 #include "fathom/analysis/DisplayDefaults.h"
 #include "fathom/core/Error.h"
+#include "fathom/volume/Statistics.h"
 
 namespace fathom {
 namespace {
@@ -24,6 +29,25 @@ TEST(DisplayDefaults, BackgroundAndNoiseAreTheStacksOwn) {
     EXPECT_NEAR(estimate.level, background, std::max(1.5, 0.15 * noise)) << background;
     EXPECT_NEAR(estimate.noise, noise, 0.15 * noise) << background;
   }
+}
+
+// Values that are not whole numbers take the parallel selection; its median deviation must be
+// the element std::nth_element puts in the middle of all the deviations, exactly.
+TEST(DisplayDefaults, NoiseOfFractionalValuesIsTheExactMedianDeviation) {
+  std::mt19937 random(3);
+  std::normal_distribution<float> background(100.0f, 5.0f);
+  std::vector<float> values(600001);
+  for (float& value : values) value = background(random);
+  for (size_t index = 0; index < values.size(); index += 50) values[index] += 400;  // objects
+  values[7] = std::numeric_limits<float>::quiet_NaN();
+  BackgroundEstimate estimate = estimateBackground(values);
+  const double upTo = computeStatistics(values, {0.5}).quantiles[0];
+  std::vector<float> deviations;
+  for (float value : values)
+    if (std::isfinite(value) && value <= upTo) deviations.push_back(float(std::fabs(value - estimate.level)));
+  std::nth_element(deviations.begin(), deviations.begin() + long(deviations.size() / 2), deviations.end());
+  EXPECT_DOUBLE_EQ(estimate.noise, 1.4826 * double(deviations[deviations.size() / 2]));
+  EXPECT_NEAR(estimate.noise, 5.0, 0.5);
 }
 
 TEST(DisplayDefaults, AutoRangeRunsFromTheBackgroundToTheObjects) {

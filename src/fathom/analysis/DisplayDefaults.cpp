@@ -10,6 +10,7 @@
 
 #include "fathom/analysis/Histogram.h"
 #include "fathom/analysis/Smoothing.h"
+#include "fathom/core/Parallel.h"
 #include "fathom/core/Error.h"
 #include "fathom/volume/Statistics.h"
 
@@ -49,6 +50,70 @@ Histogram rebinned(const FineHistogram& fine, const HistogramOptions& options) {
   return histogram;
 }
 
+// The deviation |v - center| of rank n / 2 among the n finite values v <= upTo (other than
+// `excluded`): the element nth_element would put in the middle, found in parallel passes without
+// copying the values -- the largest deviation, a histogram of the deviations that finds the bin
+// holding that rank, then a selection among the few values in that bin.
+float middleDeviation(std::span<const float> values, double center, double upTo, std::optional<double> excluded) {
+  auto deviationOf = [&](float value, float& deviation) {
+    if (!std::isfinite(value) || value > upTo || (excluded && value == float(*excluded))) return false;
+    deviation = float(std::fabs(value - center));
+    return true;
+  };
+  struct Extent {
+    int64_t count = 0;
+    float largest = 0;
+  };
+  const Extent extent = parallelReduce(
+      0, int64_t(values.size()), 1 << 16, Extent{},
+      [&](int64_t begin, int64_t end, Extent local) {
+        float deviation = 0;
+        for (int64_t index = begin; index < end; ++index)
+          if (deviationOf(values[size_t(index)], deviation)) ++local.count, local.largest = std::max(local.largest, deviation);
+        return local;
+      },
+      [](Extent a, const Extent& b) { return Extent{a.count + b.count, std::max(a.largest, b.largest)}; });
+  if (extent.count == 0 || extent.largest == 0) return 0.0f;
+  constexpr int kBins = 1 << 16;
+  const double scale = kBins / double(extent.largest);
+  auto binOf = [&](float deviation) { return std::min(kBins - 1, int(double(deviation) * scale)); };
+  const int64_t pieces = std::clamp<int64_t>(int64_t(values.size() >> 18), 1, 2 * int64_t(threadCount()));
+  const int64_t pieceSize = (int64_t(values.size()) + pieces - 1) / pieces;
+  auto forEachPiece = [&](auto&& body) {
+    parallelFor(0, pieces, 1, [&](int64_t begin, int64_t end) {
+      for (int64_t piece = begin; piece < end; ++piece)
+        body(piece, size_t(piece * pieceSize), std::min(values.size(), size_t((piece + 1) * pieceSize)));
+    });
+  };
+  std::vector<std::vector<uint32_t>> counts(static_cast<size_t>(pieces));
+  forEachPiece([&](int64_t piece, size_t first, size_t last) {
+    counts[size_t(piece)].assign(kBins, 0);
+    float deviation = 0;
+    for (size_t index = first; index < last; ++index)
+      if (deviationOf(values[index], deviation)) ++counts[size_t(piece)][size_t(binOf(deviation))];
+  });
+  const int64_t rank = extent.count / 2;
+  int64_t before = 0;
+  int middleBin = 0;
+  for (; middleBin < kBins; ++middleBin) {
+    int64_t inBin = 0;
+    for (const auto& local : counts) inBin += local[size_t(middleBin)];
+    if (before + inBin > rank) break;
+    before += inBin;
+  }
+  std::vector<std::vector<float>> candidates(static_cast<size_t>(pieces));
+  forEachPiece([&](int64_t piece, size_t first, size_t last) {
+    float deviation = 0;
+    for (size_t index = first; index < last; ++index)
+      if (deviationOf(values[index], deviation) && binOf(deviation) == middleBin) candidates[size_t(piece)].push_back(deviation);
+  });
+  std::vector<float> inMiddle;
+  for (const auto& local : candidates) inMiddle.insert(inMiddle.end(), local.begin(), local.end());
+  auto middle = inMiddle.begin() + (rank - before);
+  std::nth_element(inMiddle.begin(), middle, inMiddle.end());
+  return *middle;
+}
+
 // One pass of statistics serves the background and the range: the quantiles both read.
 BackgroundEstimate backgroundOf(std::span<const float> values, const Statistics& stats) {
   BackgroundEstimate estimate;
@@ -82,15 +147,7 @@ BackgroundEstimate backgroundOf(std::span<const float> values, const Statistics&
   // exact histogram; other data sorts its deviations.
   auto spread = [&](double upTo, std::optional<double> excluded) {
     if (auto deviation = medianDeviation(stats, estimate.level, upTo, excluded)) return 1.4826 * *deviation;
-    std::vector<float> deviations;
-    deviations.reserve(values.size() / 2 + 1);
-    for (float value : values)
-      if (std::isfinite(value) && value <= upTo && !(excluded && value == float(*excluded)))
-        deviations.push_back(float(std::fabs(value - estimate.level)));
-    if (deviations.empty()) return 0.0;
-    auto middle = deviations.begin() + long(deviations.size() / 2);
-    std::nth_element(deviations.begin(), middle, deviations.end());
-    return 1.4826 * double(*middle);
+    return 1.4826 * double(middleDeviation(values, estimate.level, upTo, excluded));
   };
   estimate.noise = spread(median, std::nullopt);
   if (estimate.noise == 0) {

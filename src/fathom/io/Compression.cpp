@@ -1,9 +1,12 @@
 #include "fathom/io/Compression.h"
 
 #include <bzlib.h>
+#include <libdeflate.h>
 #include <zlib.h>
 
 #include <algorithm>
+#include <memory>
+#include <optional>
 
 #include "fathom/core/Error.h"
 #include "fathom/core/Memory.h"
@@ -56,9 +59,63 @@ bool looksGzipped(std::span<const uint8_t> bytes) {
   return bytes.size() >= 2 && bytes[0] == 0x1f && bytes[1] == 0x8b;
 }
 
+namespace {
+
+// Deflate expands at most about 1032 times; a stream claiming more cannot hold it.
+constexpr uint64_t kDeflateRatio = 1032;
+
+// The whole output at once with libdeflate, two to three times zlib's speed, when the size is
+// known and the stream's members (gzip) or stream (zlib) end exactly at it. Empty when the stream
+// is anything else -- shorter, longer, damaged -- and zlib's path below, which says what is wrong
+// with bounded memory, takes it.
+std::optional<std::vector<uint8_t>> inflateWhole(std::span<const uint8_t> compressed, uint64_t size) {
+  if (compressed.size() < 2 || size == 0 || size / kDeflateRatio > compressed.size() + 64) return std::nullopt;
+  std::unique_ptr<libdeflate_decompressor, void (*)(libdeflate_decompressor*)> decompressor(
+      libdeflate_alloc_decompressor(), libdeflate_free_decompressor);
+  if (!decompressor) return std::nullopt;
+  std::vector<uint8_t> output(static_cast<size_t>(size));
+  const bool gzip = looksGzipped(compressed);
+  size_t consumed = 0, produced = 0;
+  while (produced < output.size()) {
+    size_t used = 0, got = 0;
+    const std::span<const uint8_t> rest = compressed.subspan(consumed);
+    const libdeflate_result result =
+        gzip ? libdeflate_gzip_decompress_ex(decompressor.get(), rest.data(), rest.size(), output.data() + produced,
+                                             output.size() - produced, &used, &got)
+             : libdeflate_zlib_decompress_ex(decompressor.get(), rest.data(), rest.size(), output.data() + produced,
+                                             output.size() - produced, &used, &got);
+    if (result != LIBDEFLATE_SUCCESS) return std::nullopt;
+    consumed += used;
+    produced += got;
+    // Another gzip member may follow (pigz, fathom's own writer, some NIfTI writers).
+    if (produced < output.size() && !(gzip && looksGzipped(compressed.subspan(consumed)))) return std::nullopt;
+  }
+  return output;
+}
+
+// zlib's inflation, to at most `maxBytes`; with `verify`, on to the stream's checksum.
+std::vector<uint8_t> inflateWithZlib(std::span<const uint8_t> compressed, uint64_t maxBytes, bool exact, bool verify,
+                                     const std::string& what);
+
+}  // namespace
+
 std::vector<uint8_t> inflateBytes(std::span<const uint8_t> compressed, uint64_t maxBytes, bool exact,
                                   const std::string& what) {
   checkAllocation(maxBytes, what);
+  if (exact)
+    if (auto whole = inflateWhole(compressed, maxBytes)) return std::move(*whole);
+  return inflateWithZlib(compressed, maxBytes, exact, true, what);
+}
+
+std::vector<uint8_t> inflatePrefix(std::span<const uint8_t> compressed, uint64_t bytes, const std::string& what) {
+  checkAllocation(bytes, what);
+  return inflateWithZlib(compressed, bytes, false, false, what);
+}
+
+namespace {
+
+std::vector<uint8_t> inflateWithZlib(std::span<const uint8_t> compressed, uint64_t maxBytes, bool exact, bool verify,
+                                     const std::string& what) {
   // Grow with the output actually produced: a short stream that claims a huge size must not make
   // us commit the memory first.
   std::vector<uint8_t> output(static_cast<size_t>(initialCapacity(compressed.size(), maxBytes)));
@@ -97,7 +154,7 @@ std::vector<uint8_t> inflateBytes(std::span<const uint8_t> compressed, uint64_t 
       throw InputError(what + ": corrupt compressed data (" + message + ")");
     }
   }
-  if (status != Z_STREAM_END && produced == maxBytes) {
+  if (verify && status != Z_STREAM_END && produced == maxBytes) {
     try {
       verifyTrailer(stream, compressed, consumed, what);
     } catch (...) {
@@ -110,6 +167,8 @@ std::vector<uint8_t> inflateBytes(std::span<const uint8_t> compressed, uint64_t 
   output.resize(size_t(produced));
   return output;
 }
+
+}  // namespace
 
 std::vector<uint8_t> bunzip2Bytes(std::span<const uint8_t> compressed, uint64_t maxBytes, bool exact,
                                   const std::string& what) {

@@ -298,7 +298,7 @@ Volume readNifti(const std::filesystem::path& path) {
   std::vector<uint8_t> prefix = readFilePrefix(path, 4096);
   if (looksGzipped(prefix)) {
     std::vector<uint8_t> compressed = readFileBytes(path);
-    std::vector<uint8_t> head = inflateBytes(compressed, kNifti2HeaderBytes, false, file);
+    std::vector<uint8_t> head = inflatePrefix(compressed, kNifti2HeaderBytes, file);
     NiftiHeader header = parseNiftiHeader(head, file);
     if (!header.singleFile) throw InputError(file + ": a compressed NIfTI header must hold its data (magic n+1/n+2)");
     uint64_t offset = dataOffset(header, file);
