@@ -12,6 +12,7 @@
 #include "commands/ProgressBar.h"
 #include "fathom/core/Error.h"
 #include "fathom/io/OutputFile.h"
+#include "fathom/io/VolumeIO.h"
 #include "fathom/document/TransferFunction.h"
 #include "fathom/pipeline/ApplyChain.h"
 #include "fathom/pipeline/Session.h"
@@ -39,7 +40,7 @@ int runApply(const ApplyArgs& args) {
   for (const auto& text : args.steps) tf.steps.push_back(parseStepArgument(text));
   if (args.transferFunction.empty() && args.steps.empty())
     throw ParameterError("apply: give the chain with --step NAME[:key=value,...] (repeatable) or --tf FILE.json");
-  checkWritable(args.output, args.force);
+  checkVolumeWritable(args.output, args.force);
   removePartialFilesOnInterrupt(args.output);
   checkNotInput(args.output, args.input.path);
 

@@ -10,6 +10,7 @@
 #include "commands/ProgressBar.h"
 #include "fathom/core/Error.h"
 #include "fathom/io/OutputFile.h"
+#include "fathom/io/VolumeIO.h"
 
 namespace fathom::app {
 namespace {
@@ -25,10 +26,8 @@ struct ConvertArgs {
 };
 
 int runConvert(const ConvertArgs& args) {
-  std::error_code error;
   // Refused before the input is read: an existing output without --force, or the input itself.
-  if (std::filesystem::exists(args.output, error) && !args.force)
-    throw IoError(args.output + ": exists (use --force to replace it)");
+  checkVolumeWritable(args.output, args.force);
   checkNotInput(args.output, args.input.path);
   WriteOptions options;
   options.overwrite = args.force;

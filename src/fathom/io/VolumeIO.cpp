@@ -161,6 +161,22 @@ void writeVolume(const Volume& volume, const std::filesystem::path& path, const 
   else writeAtomically(path, options.overwrite, write);
 }
 
+void checkVolumeWritable(const std::filesystem::path& path, bool overwrite, const std::string& formatName) {
+  const FormatInfo* format = formatName.empty() ? formatFromExtension(path) : findFormat(formatName);
+  if (!format || !format->isStore) return checkWritable(path, overwrite);
+  std::error_code error;
+  if (std::filesystem::exists(path, error)) {
+    if (!std::filesystem::is_directory(path, error))
+      throw IoError(path.string() + ": exists and is not a folder; an " + format->title + " store is one");
+    if (!format->isStore(path))
+      throw IoError(path.string() + ": is a folder but not an " + format->title + " store; fathom replaces only stores");
+    if (!overwrite) throw IoError(path.string() + ": exists (use --force to replace it)");
+  }
+  auto parent = path.parent_path();
+  if (!parent.empty() && !std::filesystem::is_directory(parent, error))
+    throw IoError(path.string() + ": folder " + parent.string() + " does not exist");
+}
+
 std::vector<std::string> readableFormats() {
   std::vector<std::string> names;
   for (const FormatInfo& format : allFormats()) names.push_back(format.name);

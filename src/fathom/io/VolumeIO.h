@@ -52,6 +52,11 @@ struct WriteOptions {
 
 void writeVolume(const Volume& volume, const std::filesystem::path& path, const WriteOptions& options = {});
 
+// What writeVolume would refuse before anything is computed (IoError): an existing output without
+// `overwrite`, a missing folder, a device; for a store format (OME-Zarr) a folder that is not a
+// store of it, even with `overwrite`. `format` as in WriteOptions (empty: from the extension).
+void checkVolumeWritable(const std::filesystem::path& path, bool overwrite, const std::string& format = {});
+
 // Registry names of the formats each direction supports, for help texts.
 std::vector<std::string> readableFormats();
 std::vector<std::string> writableFormats();
