@@ -545,12 +545,14 @@ function showVolume() {
   $('volume-info').title = JSON.stringify(v, null, 1).slice(0, 2000);
 }
 
-// The server's first view of the volume (a patient's front, a thin slab from above): its angles.
+// The server's first view of the volume (a patient's front, a thin slab from above, zoomed to the
+// content): its angles and zoom.
 function volumeView() {
   const v = (state.volume && state.volume.default_view) || {};
   const angles = {};
   if (typeof v.azimuth === 'number') angles.azimuth = v.azimuth;
   if (typeof v.elevation === 'number') angles.elevation = v.elevation;
+  if (typeof v.zoom === 'number') angles.zoom = v.zoom;
   return angles;
 }
 

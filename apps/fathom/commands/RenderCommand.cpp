@@ -16,6 +16,7 @@
 #include "fathom/core/Parallel.h"
 #include "fathom/io/OutputFile.h"
 #include "fathom/pipeline/EvaluationMode.h"
+#include "fathom/scene/ChannelDisplays.h"
 #include "fathom/scene/DefaultView.h"
 #include "fathom/scene/RenderScene.h"
 #include "fathom/render/Colormap.h"
@@ -76,13 +77,17 @@ int runRender(const RenderArgs& args) {
   // The command line overrides the document's coloring and render sections (before the scene is
   // made: the default coloring depends on the mode).
   RenderSettings flagged = tf.renderSettings();
-  applyDefaultView(flagged, tf.render, *volume);
+  auto displays = std::make_shared<ChannelDisplays>(volume);
+  applyDefaultView(flagged, tf.render, *volume, displays.get());
   args.renderFlags->apply(flagged);
   tf.render = renderSettingsTable().write(flagged);
-  RenderScene scene = makeRenderScene(volume, tf, options, [&](int channel, ColoringSettings& coloring) {
-    args.coloringFlags->apply(coloring);
-    if (args.channel) coloring.visible = *args.channel == channel;
-  });
+  RenderScene scene = makeRenderScene(
+      volume, tf, options,
+      [&](int channel, ColoringSettings& coloring) {
+        args.coloringFlags->apply(coloring);
+        if (args.channel) coloring.visible = *args.channel == channel;
+      },
+      displays);
   RenderSettings& settings = scene.settings;
   if (settings.mode == "iso" && settings.isoValues.empty())
     throw ParameterError("render: --mode iso needs --iso V[,V...] (or iso_values in the document's render section)");

@@ -63,7 +63,7 @@ Exploration::Exploration(std::shared_ptr<const Volume> volume, std::string file,
   for (int channel = 0; channel < volume_->channelCount(); ++channel) display.push_back(displays_->get(channel, RangeRule::Auto));
   summary_ = volumeSummary(*volume_, file_, volumeStatistics(*volume_), display);
   summary_["preview_factor"] = session_->previewFactor();
-  summary_["default_view"] = viewSettingsTable().write(defaultView(*volume_));
+  summary_["default_view"] = viewSettingsTable().write(defaultView(*volume_, displays_.get()));
 }
 
 Exploration::~Exploration() = default;
@@ -120,7 +120,7 @@ Frame Exploration::render(const FrameRequest& request, const CancelToken& cancel
   {
     std::lock_guard lock(mutex_);
     settings = document_.renderSettings();
-    applyDefaultView(settings, document_.render, *volume_);
+    applyDefaultView(settings, document_.render, *volume_, displays_.get());
     if (!request.view.is_object()) throw ParameterError::at("/view", "must be an object");
     viewSettingsTable().readInto(request.view, settings.view, "/view");
     settings.view.width = request.width;

@@ -1,5 +1,8 @@
 #include "fathom/scene/ChannelDisplays.h"
 
+#include <algorithm>
+
+#include "fathom/scene/ContentBox.h"
 #include "fathom/volume/DisplayRange.h"
 
 namespace fathom {
@@ -37,6 +40,29 @@ ColoringSettings ChannelDisplays::resolve(ColoringSettings coloring, int channel
   // that leaves the background out.
   if (!ownRange && defaultRamp) coloring.opacityPoints = {{defaults.opacityStart, 0.0}, {opaque, 1.0}};
   return coloring;
+}
+
+std::optional<Box> ChannelDisplays::content() {
+  std::call_once(contentOnce_, [&] {
+    for (int channel = 0; channel < volume_->channelCount(); ++channel) {
+      // Five noise deviations above the background, not the opacity start's 2.5: at 2.5 the noise
+      // of a wide empty field puts more voxels above than a small cell holds, everywhere.
+      const DisplayDefaults defaults = get(channel, RangeRule::Auto);
+      const double threshold =
+          std::max(defaults.opacityStart, defaults.background.level + 5 * defaults.background.noise);
+      const std::optional<Box> box = contentBox(volume_->channel(channel), volume_->dims(), threshold);
+      if (!box) continue;
+      if (!content_) {
+        content_ = box;
+        continue;
+      }
+      for (int axis = 0; axis < 3; ++axis) {
+        content_->lower[axis] = std::min(content_->lower[axis], box->lower[axis]);
+        content_->upper[axis] = std::max(content_->upper[axis], box->upper[axis]);
+      }
+    }
+  });
+  return content_;
 }
 
 }  // namespace fathom

@@ -7,10 +7,12 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <utility>
 
 #include "fathom/analysis/DisplayDefaults.h"
 #include "fathom/render/RenderSettings.h"
+#include "fathom/volume/Box.h"
 #include "fathom/volume/Volume.h"
 
 namespace fathom {
@@ -28,10 +30,16 @@ class ChannelDisplays {
   // saturate; for `mode` "slice" the 99.9th, as in the range rule.
   ColoringSettings resolve(ColoringSettings coloring, int channel, const std::string& mode = "dvr");
 
+  // The box of what the default pictures of all channels show clearly (scene/ContentBox.h: the
+  // voxels five noise deviations above the background), computed once; empty when there is none.
+  std::optional<Box> content();
+
  private:
   std::shared_ptr<const Volume> volume_;
   std::mutex mutex_;
   std::map<std::pair<int, RangeRule>, DisplayDefaults> defaults_;
+  std::once_flag contentOnce_;
+  std::optional<Box> content_;
 };
 
 }  // namespace fathom

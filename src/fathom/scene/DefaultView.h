@@ -3,6 +3,9 @@
 // or LPS patient coordinates, as NIfTI, DICOM and NRRD files say) faces the camera with its front, three
 // quarters turned, as a radiologist's 3D view opens; a thin slab (a confocal stack of 25 slices
 // over a wide field) is seen from well above, not edge-on; anything else from the usual corner.
+// Given the channels' displays, the zoom fits what their default pictures show (the content box):
+// a cell in a wide empty field fills the image instead of a tenth of it. The camera turns around
+// the volume's center, so the zoom keeps the content in view from every side.
 #include <nlohmann/json.hpp>
 
 #include "fathom/render/RenderSettings.h"
@@ -10,10 +13,14 @@
 
 namespace fathom {
 
-ViewSettings defaultView(const Volume& volume);
+class ChannelDisplays;
 
-// Sets the azimuth and elevation of `settings.view` to defaultView's where the document's render
-// section (`renderSection`, its JSON; null when absent) does not give them.
-void applyDefaultView(RenderSettings& settings, const nlohmann::json& renderSection, const Volume& volume);
+ViewSettings defaultView(const Volume& volume, ChannelDisplays* displays = nullptr);
+
+// Sets the azimuth, elevation (and, given the displays, zoom) of `settings.view` to defaultView's
+// where the document's render section (`renderSection`, its JSON; null when absent) does not give
+// them.
+void applyDefaultView(RenderSettings& settings, const nlohmann::json& renderSection, const Volume& volume,
+                      ChannelDisplays* displays = nullptr);
 
 }  // namespace fathom

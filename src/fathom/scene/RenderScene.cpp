@@ -32,13 +32,14 @@ std::vector<RenderChannel> renderChannels(Session& session, const TransferFuncti
 }
 
 RenderScene makeRenderScene(std::shared_ptr<const Volume> volume, const TransferFunction& transferFunction,
-                            const SessionOptions& options, const ColoringOverride& override) {
+                            const SessionOptions& options, const ColoringOverride& override,
+                            std::shared_ptr<ChannelDisplays> displays) {
   checkDocumentChannels(transferFunction, volume->channelCount());
   RenderScene scene;
   scene.session = std::make_unique<Session>(volume, transferFunction.chain(), options);
   scene.settings = transferFunction.renderSettings();
-  applyDefaultView(scene.settings, transferFunction.render, *volume);
-  scene.displays = std::make_shared<ChannelDisplays>(volume);
+  scene.displays = displays ? displays : std::make_shared<ChannelDisplays>(volume);
+  applyDefaultView(scene.settings, transferFunction.render, *volume, scene.displays.get());
   scene.channels = renderChannels(*scene.session, transferFunction, *scene.displays, scene.settings.mode, override);
   return scene;
 }

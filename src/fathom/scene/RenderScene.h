@@ -51,7 +51,9 @@ std::vector<RenderChannel> renderChannels(Session& session, const TransferFuncti
 
 // Throws ParameterError naming the JSON path for bad coloring/render sections and for channels
 // the volume does not have.
+// `displays`: the volume's, when the caller has them already (else made here).
 RenderScene makeRenderScene(std::shared_ptr<const Volume> volume, const TransferFunction& transferFunction,
-                            const SessionOptions& options, const ColoringOverride& override = {});
+                            const SessionOptions& options, const ColoringOverride& override = {},
+                            std::shared_ptr<ChannelDisplays> displays = nullptr);
 
 }  // namespace fathom
