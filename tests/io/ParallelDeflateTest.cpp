@@ -38,6 +38,29 @@ std::vector<uint8_t> gunzipWithGzread(const std::vector<uint8_t>& compressed, si
   return output;
 }
 
+// gzip members one after another, each inflated to its end by zlib.
+size_t memberCount(const std::vector<uint8_t>& compressed) {
+  size_t members = 0, at = 0;
+  std::vector<uint8_t> sink(1 << 16);
+  while (at < compressed.size()) {
+    z_stream stream{};
+    inflateInit2(&stream, 15 + 16);
+    stream.next_in = const_cast<Bytef*>(compressed.data() + at);
+    stream.avail_in = unsigned(compressed.size() - at);
+    int status = Z_OK;
+    while (status == Z_OK) {
+      stream.next_out = sink.data();
+      stream.avail_out = unsigned(sink.size());
+      status = inflate(&stream, Z_NO_FLUSH);
+    }
+    at += stream.total_in;
+    inflateEnd(&stream);
+    if (status != Z_STREAM_END) return 0;
+    ++members;
+  }
+  return members;
+}
+
 // Sizes around the batch (4 blocks of 1 MiB with two threads): within one block, several batches
 // with a partial last one, and an exact multiple of the batch (the stream then ends after a full
 // batch, with nothing left for the last call).
@@ -61,6 +84,8 @@ TEST(ParallelDeflate, GzipMembersReadBackThroughGzread) {
       EXPECT_EQ(inflate(&stream, Z_FINISH), Z_STREAM_END);
       EXPECT_EQ(stream.total_out, std::min(size, size_t(1) << 20)) << size;
       inflateEnd(&stream);
+      // One member per block and no more (an empty member only for empty data).
+      EXPECT_EQ(memberCount(compressed), std::max<size_t>(1, (size + (size_t(1) << 20) - 1) >> 20)) << size;
     }
 }
 

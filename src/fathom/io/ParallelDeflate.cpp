@@ -66,7 +66,8 @@ void ParallelDeflate::compressPending(bool last) {
   started_ = true;
   const size_t blocks = (pending_.size() + kBlockBytes - 1) / kBlockBytes;
   // An empty gzip file is still one member; an empty zlib stream needs only its final block.
-  const bool emptyGzip = format_ == Format::Gzip && blocks == 0 && last;
+  const bool emptyGzip = format_ == Format::Gzip && blocks == 0 && last && !anyBlock_;
+  anyBlock_ = anyBlock_ || blocks > 0;
   parallelFor(0, emptyGzip ? 1 : int64_t(blocks), 1, [&](int64_t begin, int64_t end) {
     for (int64_t block = begin; block < end; ++block) {
       Slot& slot = *slots_[size_t(block)];

@@ -43,7 +43,7 @@ class ParallelDeflate {
   std::vector<uint8_t> pending_;  // up to one block per slot, filled by write()
   std::vector<std::unique_ptr<Slot>> slots_;
   uint32_t adler_ = 1;
-  bool started_ = false, finished_ = false;
+  bool started_ = false, finished_ = false, anyBlock_ = false;
 };
 
 // One buffer compressed whole (tests, OME-Zarr chunks): the same output as a ParallelDeflate.
