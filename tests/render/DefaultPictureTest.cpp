@@ -3,9 +3,11 @@
 // not the background's noise (intersection over union >= 0.7).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 
 #include "SyntheticMicroscopy.h"
+#include "fathom/document/TransferFunction.h"
 #include "fathom/pipeline/Field.h"
 #include "fathom/render/VolumeRenderer.h"
 #include "fathom/scene/RenderScene.h"
@@ -63,6 +65,22 @@ double defaultPictureIoU(const test::SyntheticMicroscopy& stack, const std::stri
   VolumeRenderer renderer(scene.channels);
   Image image = renderer.render(settings);
   return intersectionOverUnion(lit(image), truthProjection(stack));
+}
+
+// Empty space skipped to the volume's face counts the samples it passes, not an overflow of an
+// infinite end (UBSan found the signed overflow in these very renders).
+TEST(DefaultPicture, SkippedSamplesAreCountedNotOverflowed) {
+  test::SyntheticMicroscopy stack = test::makeSyntheticMicroscopy();
+  auto volume = std::make_shared<const Volume>(stack.volume);
+  RenderScene scene = makeRenderScene(volume, TransferFunction{}, {});
+  RenderSettings settings = fromAbove();
+  RenderStats stats;
+  VolumeRenderer(scene.channels).render(settings, &stats);
+  const Index3 dims = volume->dims();
+  const double diagonal = std::sqrt(double(dims.x * dims.x + dims.y * dims.y + dims.z * dims.z));
+  const double perRay = diagonal / settings.sampleDistance + 2;
+  EXPECT_GT(stats.skippedSamples, 0);
+  EXPECT_LE(double(stats.skippedSamples + stats.samples), double(stats.rays) * perRay);
 }
 
 TEST(DefaultPicture, ShowsTheObjectsNotTheNoise) {

@@ -114,6 +114,8 @@ class FrontToBack {
   float gradientOpacity(int c, const TileData& tile, const TilePoint& at, float g[3]) const {
     tileGradient(tile.gradients[c], at, g);
     float magnitude = std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
+    // A NaN voxel makes a NaN gradient, and a NaN index into the opacity table (ASan found it).
+    if (!(magnitude > 0)) return 0;
     if (frame_.gradientThreshold && magnitude < *frame_.gradientThreshold) return 0;
     float base = std::min(magnitude * frame_.boundaryScale[c], 1.f) * frame_.opacityScale[c];
     base = std::min(base, 1.f);

@@ -149,7 +149,12 @@ class RayMarch {
   // The first sample after parameter `end`: a multiplication, not a division, so a sample
   // rounded to just before a face is read correctly from the next tile too (its stored layer
   // overlaps).
-  int64_t sampleAfter(double end) const { return int64_t(std::floor(end * frame_.inverseStep - ray_.offset)) + 1; }
+  // Past the ray's exit every end is the same: an end at infinity (a region open to the volume's
+  // face) would not fit the integer (undefined behaviour, found by UBSan).
+  int64_t sampleAfter(double end) const {
+    end = std::min(end, ray_.tFar + frame_.step);
+    return int64_t(std::floor(end * frame_.inverseStep - ray_.offset)) + 1;
+  }
 
   // Past a tile this frame already found skippable, without deciding again; false when that
   // passes no sample.
