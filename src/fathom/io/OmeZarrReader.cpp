@@ -113,15 +113,20 @@ void toFloats(const DataType& type, const uint8_t* bytes, size_t count, bool big
   }
 }
 
-// CRC-32C (Castagnoli), the checksum Zarr v3's crc32c codec appends; a table built once per call
-// is cheap next to reading a chunk.
-uint32_t crc32c(std::span<const uint8_t> bytes) {
+// CRC-32C (Castagnoli), the checksum Zarr v3's crc32c codec appends, one table lookup per byte;
+// the table is built by the compiler.
+constexpr std::array<uint32_t, 256> kCrc32cTable = [] {
   std::array<uint32_t, 256> table{};
   for (uint32_t entry = 0; entry < 256; ++entry) {
     uint32_t value = entry;
     for (int bit = 0; bit < 8; ++bit) value = value & 1 ? (value >> 1) ^ 0x82f63b78u : value >> 1;
     table[entry] = value;
   }
+  return table;
+}();
+
+uint32_t crc32c(std::span<const uint8_t> bytes) {
+  const auto& table = kCrc32cTable;
   uint32_t crc = 0xffffffffu;
   for (uint8_t byte : bytes) crc = table[(crc ^ byte) & 0xff] ^ (crc >> 8);
   return crc ^ 0xffffffffu;
