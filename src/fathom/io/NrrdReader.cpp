@@ -444,7 +444,7 @@ Volume readNrrd(const std::filesystem::path& path) {
       throw IoError(file + ": data file " + dataPath.string() + " does not exist");
     return dataPath;
   };
-  if (readsStraightFromFile(header, file) && 
+  if (readsStraightFromFile(header, file) &&
       perFile % (bytesPerVoxel(header.type) * uint64_t(axisLayout(header, file).leadingChannels)) == 0) {
     Volume volume = allocateFor(header, file);
     const int64_t voxelsPerFile = volume.voxelCount() / int64_t(files);
