@@ -25,6 +25,22 @@ TEST(Memory, VolumeRefusesMoreThanAvailableBeforeAllocating) {
   EXPECT_THROW(Volume(grid, 1, VoxelType::U8), InputError);
 }
 
+// A volume's channel storage: zeros without a pass over them, copies that are copies, and a
+// moved-from buffer that is empty rather than a size without memory.
+TEST(Memory, ZeroedFloatsAreZeroCopiedAndMovedWhole) {
+  ZeroedFloats values(size_t(3) << 20);
+  ASSERT_EQ(values.size(), size_t(3) << 20);
+  EXPECT_TRUE(std::all_of(values.data(), values.data() + values.size(), [](float value) { return value == 0.0f; }));
+  values[12345] = 7;
+  ZeroedFloats copy = values;
+  values[12345] = 8;
+  EXPECT_EQ(copy[12345], 7.0f);
+  ZeroedFloats moved = std::move(copy);
+  EXPECT_EQ(moved[12345], 7.0f);
+  EXPECT_EQ(copy.size(), 0u);  // NOLINT(bugprone-use-after-move): what a moved-from buffer holds
+  EXPECT_EQ(copy.data(), nullptr);
+}
+
 TEST(Memory, FormatBytes) {
   EXPECT_EQ(formatBytes(512), "512 B");
   EXPECT_EQ(formatBytes(1536), "1.5 KiB");

@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <memory>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 namespace fathom {
@@ -44,8 +45,13 @@ class ZeroedFloats {
   explicit ZeroedFloats(size_t count);
   ZeroedFloats(const ZeroedFloats& other);
   ZeroedFloats& operator=(const ZeroedFloats& other);
-  ZeroedFloats(ZeroedFloats&&) noexcept = default;
-  ZeroedFloats& operator=(ZeroedFloats&&) noexcept = default;
+  // A moved-from buffer is empty (size 0), not a size without its memory.
+  ZeroedFloats(ZeroedFloats&& other) noexcept : data_(std::move(other.data_)), size_(std::exchange(other.size_, 0)) {}
+  ZeroedFloats& operator=(ZeroedFloats&& other) noexcept {
+    data_ = std::move(other.data_);
+    size_ = std::exchange(other.size_, 0);
+    return *this;
+  }
 
   float* data() { return data_.get(); }
   const float* data() const { return data_.get(); }
