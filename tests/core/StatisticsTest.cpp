@@ -65,17 +65,20 @@ TEST(Statistics, QuantilesOfOtherValuesAreWithinABin) {
   EXPECT_NEAR(stats.quantiles[2], sorted[size_t(0.95 * 99999)], bin);
 }
 
-// Deviations from 10 of {10, 10, 11, 9, 13}: 0, 0, 1, 1, 3. As grouped data (0 standing for
-// [0, 1/2], d for [d - 1/2, d + 1/2]), the middle of 5 (2.5) lies half way into the group of 1:
-// 0.5 + (2.5 - 2) / 2 = 0.75.
+// Deviations from 10 of {10, 10, 11, 9, 13}: 0, 0, 1, 1, 3. As grouped data (d >= 1 standing
+// for [d - 1/2, d + 1/2]), the middle of 5 (2.5) lies a quarter into the group of 1 (2 values
+// before it, 2 in it): 0.5 + (2.5 - 2) / 2 = 0.75.
 TEST(Statistics, MedianDeviationOfWholeNumbersByHand) {
   std::vector<float> values{10, 10, 11, 9, 13};
   Statistics stats = computeStatistics(values, {});
   EXPECT_DOUBLE_EQ(*medianDeviation(stats, 10, 1e9), 0.75);
   // Without the values at 10: 1, 1, 3, the middle (1.5) three quarters into the group of 1.
   EXPECT_DOUBLE_EQ(*medianDeviation(stats, 10, 1e9, 10.0), 1.25);
-  // Only values up to 11: 0, 0, 1, 1, the middle (2) at the top of the group of 0.
+  // Only values up to 11: 0, 0, 1, 1, the middle (2) at the start of the group of 1.
   EXPECT_DOUBLE_EQ(*medianDeviation(stats, 10, 11), 0.5);
+  // More than half the values at the center (a background clipped at one value): 0, exactly.
+  std::vector<float> clipped{0, 0, 0, 0, 0, 1, 2, 5};
+  EXPECT_DOUBLE_EQ(*medianDeviation(computeStatistics(clipped, {}), 0, 1e9), 0.0);
   // A center between bins, or values that are not whole numbers, are not read off the histogram.
   EXPECT_FALSE(medianDeviation(stats, 10.5, 1e9));
   std::vector<float> fractions{0.5f, 1.5f, 2.25f};

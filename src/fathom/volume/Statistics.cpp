@@ -146,20 +146,20 @@ std::optional<double> medianDeviation(const Statistics& stats, double center, do
   for (int64_t bin = 0; bin < bins; ++bin) total += counted(bin);
   if (total == 0) return 0.0;
   // Whole numbers make whole deviations, and a median of whole deviations jumps by a third at a
-  // noise of a few counts (3 or 4 for Poisson(20)). As for grouped data, each deviation d stands
-  // for the deviations in [d - 1/2, d + 1/2] (0 for [0, 1/2]), and the median is interpolated in
-  // the group that holds the middle.
+  // noise of a few counts (3 or 4 for Poisson(20)). As for grouped data, each deviation d >= 1
+  // stands for the deviations in [d - 1/2, d + 1/2], and the median is interpolated in the group
+  // that holds the middle.
   const double middle = 0.5 * double(total);
   const int64_t centerBin = int64_t(center - histogram.low);
   const int64_t farthest = std::abs(centerBin) + bins;
   int64_t before = 0;
   for (int64_t distance = 0; distance <= farthest; ++distance) {
     const int64_t group = counted(centerBin - distance) + (distance > 0 ? counted(centerBin + distance) : 0);
-    if (group > 0 && double(before + group) >= middle) {
-      const double lower = distance == 0 ? 0.0 : double(distance) - 0.5;
-      const double width = distance == 0 ? 0.5 : 1.0;
-      return lower + (middle - double(before)) / double(group) * width;
-    }
+    // More than half the values at the center itself (a background clipped at one value): the
+    // middle deviation is 0, as nth_element finds it; no interpolation makes them noisy.
+    if (distance == 0 && double(group) > middle) return 0.0;
+    if (distance > 0 && group > 0 && double(before + group) >= middle)
+      return double(distance) - 0.5 + (middle - double(before)) / double(group);
     before += group;
   }
   return double(farthest);
