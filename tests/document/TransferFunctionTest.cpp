@@ -211,6 +211,8 @@ TEST(StepArgument, RejectsWithTheParameter) {
       // Found by fuzzing: a number beyond double escaped as an internal error.
       {"intensity_map:points=[[-111111111111.1111e1111,0],[1,1]]", "is not a list like"},
       {"median:size=1e300", "size: parameter 'size'"},
+      // A required parameter missing: said once, after the argument, without a JSON place.
+      {"window", "--step 'window': parameter 'low' is required"},
   };
   for (const auto& testCase : cases) {
     try {

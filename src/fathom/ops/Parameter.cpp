@@ -71,7 +71,7 @@ ParamSet validateParameters(const std::vector<ParamSpec>& specs, const ParamMap&
     auto found = given.find(spec.name);
     if (found == given.end()) {
       if (spec.required)
-        throw ParameterError::at(context, "parameter '" + spec.name + "' is required (" + describeRange(spec) + ")");
+        throw ParameterError::at(context, "parameter '" + spec.name + "' is required; allowed: " + describeRange(spec));
       if (!spec.optional) values[spec.name] = spec.defaultValue;
       continue;
     }

@@ -173,6 +173,10 @@ TransferStep parseStepArgument(std::string_view argument) {
     // "--step 'median:size=9': size: ..." -- the argument, then the parameter, as above.
     std::string message = error.what();
     if (message.rfind('/', 0) == 0) message.erase(0, 1);
+    // A whole-step error (a required parameter missing) is placed at " (op)", which the
+    // argument already names.
+    const std::string stepPlace = " (" + step.op + "): ";
+    if (message.rfind(stepPlace, 0) == 0) message.erase(0, stepPlace.size());
     throw ParameterError(whole + ": " + message);
   }
   return step;
