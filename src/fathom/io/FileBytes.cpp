@@ -42,6 +42,13 @@ std::vector<uint8_t> readFileBytes(const std::filesystem::path& path, uint64_t o
   return bytes;
 }
 
+std::filesystem::path dataFileOf(const std::filesystem::path& header, const std::string& name) {
+  const std::filesystem::path named(name);
+  std::filesystem::path path = named.is_absolute() ? named : header.parent_path() / named;
+  if (!std::filesystem::exists(path)) throw IoError(header.string() + ": data file " + path.string() + " does not exist");
+  return path;
+}
+
 std::vector<uint8_t> readFilePrefix(const std::filesystem::path& path, size_t maxBytes) {
   uint64_t size = fileSizeOf(path);
   return readFileBytes(path, 0, std::min<uint64_t>(size, maxBytes));

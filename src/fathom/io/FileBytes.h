@@ -17,6 +17,10 @@ uint64_t fileSizeOf(const std::filesystem::path& path);
 std::vector<uint8_t> readFileBytes(const std::filesystem::path& path, uint64_t offset = 0,
                                    std::optional<uint64_t> count = std::nullopt);
 
+// A data file a header names (NRRD's data file, MetaImage's ElementDataFile): as given when
+// absolute, else beside the header. IoError naming the header when it does not exist.
+std::filesystem::path dataFileOf(const std::filesystem::path& header, const std::string& name);
+
 // At most the first `maxBytes` bytes (for magic numbers and text headers).
 std::vector<uint8_t> readFilePrefix(const std::filesystem::path& path, size_t maxBytes);
 

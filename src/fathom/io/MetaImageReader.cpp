@@ -87,25 +87,14 @@ Volume assemble(const MetaImageHeader& header, std::span<const uint8_t> payload,
   return volume;
 }
 
-// Where a raw block of `expected` bytes starts in a file of `size` bytes whose data begins at
-// `dataStart`: after HeaderSize bytes, or (HeaderSize -1) at the end of the file.
-uint64_t rawBlockOffset(const MetaImageHeader& header, uint64_t dataStart, uint64_t size, uint64_t expected,
-                        const std::string& file) {
-  const uint64_t available = size > dataStart ? size - dataStart : 0;
-  if (header.headerSize == -1) {
-    requirePayload(available, expected, file);
-    return size - expected;
-  }
-  const uint64_t skip = header.headerSize > 0 ? uint64_t(header.headerSize) : 0;
-  if (skip > available) requirePayload(0, expected, file);
-  return dataStart + skip;
-}
-
 uint64_t expectedBytes(const MetaImageHeader& header, const std::string& file) {
   uint64_t total = checkedProduct({bytesPerVoxel(header.type), uint64_t(header.channels)}, file);
   for (int64_t size : header.sizes) total = checkedProduct({total, uint64_t(size)}, file);
   return total;
 }
+
+// HeaderSize as a skip: -1 (the data is the file's last bytes), or bytes to skip (none when absent).
+int64_t dataSkip(const MetaImageHeader& header) { return header.headerSize == -1 ? -1 : std::max<int64_t>(0, header.headerSize); }
 
 // One data block: skip HeaderSize, inflate when compressed, return exactly `expected` bytes.
 std::vector<uint8_t> decodeBlock(std::span<const uint8_t> bytes, const MetaImageHeader& header, uint64_t expected,
@@ -118,14 +107,7 @@ std::vector<uint8_t> decodeBlock(std::span<const uint8_t> bytes, const MetaImage
     }
     return inflateBytes(data, expected, true, file);
   }
-  std::span<const uint8_t> data = bytes;
-  if (header.headerSize == -1) {
-    requirePayload(data.size(), expected, file);
-    data = data.subspan(data.size() - size_t(expected));
-  } else if (header.headerSize > 0) {
-    if (uint64_t(header.headerSize) > data.size()) requirePayload(0, expected, file);
-    data = data.subspan(size_t(header.headerSize));
-  }
+  std::span<const uint8_t> data = bytes.subspan(size_t(rawPayloadOffset(0, bytes.size(), dataSkip(header), expected, file)));
   requirePayload(data.size(), expected, file);
   return {data.begin(), data.begin() + ptrdiff_t(expected)};
 }
@@ -232,7 +214,7 @@ Volume readMetaImage(const std::filesystem::path& path) {
   if (header.dataFile == "LOCAL") {
     if (straight) {
       Volume volume = allocateFor(header, file);
-      const uint64_t offset = rawBlockOffset(header, header.headerBytes, size, expected, file);
+      const uint64_t offset = rawPayloadOffset(header.headerBytes, size, dataSkip(header), expected, file);
       decodeInterleavedFromFile(volume, {path, offset, header.type, header.bigEndian}, 0, volume.voxelCount());
       return volume;
     }
@@ -245,20 +227,13 @@ Volume readMetaImage(const std::filesystem::path& path) {
   if (expected % names.size() != 0)
     throw InputError(file + ": " + std::to_string(names.size()) + " data files cannot split the data evenly");
   uint64_t perFile = expected / names.size();
-  auto dataPathOf = [&](const std::string& name) {
-    std::filesystem::path dataPath = std::filesystem::path(name).is_absolute() ? std::filesystem::path(name)
-                                                                              : path.parent_path() / name;
-    if (!std::filesystem::exists(dataPath))
-      throw IoError(file + ": data file " + dataPath.string() + " does not exist");
-    return dataPath;
-  };
   const uint64_t voxelBytes = bytesPerVoxel(header.type) * uint64_t(header.channels);
   if (straight && perFile % voxelBytes == 0) {
     Volume volume = allocateFor(header, file);
     const int64_t voxelsPerFile = int64_t(perFile / voxelBytes);
     for (size_t index = 0; index < names.size(); ++index) {
-      std::filesystem::path dataPath = dataPathOf(names[index]);
-      const uint64_t offset = rawBlockOffset(header, 0, fileSizeOf(dataPath), perFile, dataPath.string());
+      std::filesystem::path dataPath = dataFileOf(path, names[index]);
+      const uint64_t offset = rawPayloadOffset(0, fileSizeOf(dataPath), dataSkip(header), perFile, dataPath.string());
       decodeInterleavedFromFile(volume, {dataPath, offset, header.type, header.bigEndian},
                                 int64_t(index) * voxelsPerFile, voxelsPerFile);
     }
@@ -266,7 +241,7 @@ Volume readMetaImage(const std::filesystem::path& path) {
   }
   std::vector<uint8_t> payload;
   for (const auto& name : names) {
-    std::filesystem::path dataPath = dataPathOf(name);
+    std::filesystem::path dataPath = dataFileOf(path, name);
     std::vector<uint8_t> bytes;
     if (!header.compressed && header.headerSize >= 0) {
       uint64_t dataSize = fileSizeOf(dataPath);

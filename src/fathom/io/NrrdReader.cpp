@@ -191,14 +191,8 @@ std::vector<uint8_t> decodePiece(std::span<const uint8_t> bytes, const NrrdHeade
   auto data = bytes.subspan(position);
   const std::string& encoding = header.encoding;
   if (encoding == "raw") {
-    if (header.byteSkip == -1) {
-      requirePayload(data.size(), expected, file);
-      data = data.subspan(data.size() - size_t(expected));
-    } else {
-      if (uint64_t(header.byteSkip) > data.size()) requirePayload(0, expected, file);
-      data = data.subspan(size_t(header.byteSkip));
-      requirePayload(data.size(), expected, file);
-    }
+    data = data.subspan(size_t(rawPayloadOffset(0, data.size(), header.byteSkip, expected, file)));
+    requirePayload(data.size(), expected, file);
     return {data.begin(), data.begin() + ptrdiff_t(expected)};
   }
   if (header.byteSkip < 0)
@@ -252,19 +246,6 @@ Volume assemble(const NrrdHeader& header, std::span<const uint8_t> payload, cons
 // case (no line skip, channels fastest or a single channel).
 bool readsStraightFromFile(const NrrdHeader& header, const std::string& file) {
   return header.encoding == "raw" && header.lineSkip == 0 && axisLayout(header, file).trailingChannels == 1;
-}
-
-// Where a raw piece of `expected` bytes starts in a file of `size` bytes whose data begins at
-// `dataStart`: after the byte skip, or (byte skip -1) at the end of the file.
-uint64_t rawPieceOffset(const NrrdHeader& header, uint64_t dataStart, uint64_t size, uint64_t expected,
-                        const std::string& file) {
-  const uint64_t available = size > dataStart ? size - dataStart : 0;
-  if (header.byteSkip == -1) {
-    requirePayload(available, expected, file);
-    return size - expected;
-  }
-  if (uint64_t(header.byteSkip) > available) requirePayload(0, expected, file);
-  return dataStart + uint64_t(header.byteSkip);
 }
 
 uint64_t expectedBytes(const NrrdHeader& header, const std::string& file) {
@@ -417,7 +398,7 @@ Volume readNrrd(const std::filesystem::path& path) {
       throw InputError(file + ": NRRD header longer than 1 MiB or without the blank line that ends it");
     if (readsStraightFromFile(header, file)) {
       Volume volume = allocateFor(header, file);
-      const uint64_t offset = rawPieceOffset(header, header.headerBytes, size, expected, file);
+      const uint64_t offset = rawPayloadOffset(header.headerBytes, size, header.byteSkip, expected, file);
       decodeInterleavedFromFile(volume, {path, offset, header.type, header.bigEndian}, 0, volume.voxelCount());
       return volume;
     }
@@ -437,20 +418,13 @@ Volume readNrrd(const std::filesystem::path& path) {
                        " bytes do not match the sizes");
   }
   uint64_t perFile = expected / files;
-  auto folder = path.parent_path();
-  auto dataPathOf = [&](const std::string& name) {
-    std::filesystem::path dataPath = std::filesystem::path(name).is_absolute() ? std::filesystem::path(name) : folder / name;
-    if (!std::filesystem::exists(dataPath))
-      throw IoError(file + ": data file " + dataPath.string() + " does not exist");
-    return dataPath;
-  };
   if (readsStraightFromFile(header, file) &&
       perFile % (bytesPerVoxel(header.type) * uint64_t(axisLayout(header, file).leadingChannels)) == 0) {
     Volume volume = allocateFor(header, file);
     const int64_t voxelsPerFile = volume.voxelCount() / int64_t(files);
     for (size_t index = 0; index < files; ++index) {
-      std::filesystem::path dataPath = dataPathOf(header.dataFiles[index]);
-      const uint64_t offset = rawPieceOffset(header, 0, fileSizeOf(dataPath), perFile, dataPath.string());
+      std::filesystem::path dataPath = dataFileOf(path, header.dataFiles[index]);
+      const uint64_t offset = rawPayloadOffset(0, fileSizeOf(dataPath), header.byteSkip, perFile, dataPath.string());
       decodeInterleavedFromFile(volume, {dataPath, offset, header.type, header.bigEndian},
                                 int64_t(index) * voxelsPerFile, voxelsPerFile);
     }
@@ -458,7 +432,7 @@ Volume readNrrd(const std::filesystem::path& path) {
   }
   std::vector<uint8_t> payload;
   for (const auto& name : header.dataFiles) {
-    std::filesystem::path dataPath = dataPathOf(name);
+    std::filesystem::path dataPath = dataFileOf(path, name);
     std::vector<uint8_t> bytes = readFileBytes(dataPath);
     std::vector<uint8_t> piece = decodePiece(bytes, header, perFile, dataPath.string());
     payload.insert(payload.end(), piece.begin(), piece.end());

@@ -82,6 +82,16 @@ void decodeInterleaved(Volume& volume, std::span<const uint8_t> bytes, VoxelType
   });
 }
 
+uint64_t rawPayloadOffset(uint64_t dataStart, uint64_t size, int64_t skip, uint64_t expected, const std::string& file) {
+  const uint64_t available = size > dataStart ? size - dataStart : 0;
+  if (skip == -1) {
+    requirePayload(available, expected, file);
+    return size - expected;
+  }
+  if (skip < 0 || uint64_t(skip) > available) requirePayload(0, expected, file);
+  return dataStart + uint64_t(skip);
+}
+
 namespace {
 
 // A file open for reading, closed on every path out.

@@ -36,6 +36,11 @@ struct RawPayload {
   bool bigEndian = false;
 };
 
+// Where `expected` bytes of raw voxels start in a file of `size` bytes whose data begins at
+// `dataStart`: `skip` bytes further on, or, for a skip of -1, at the end of the file (NRRD's byte
+// skip, MetaImage's HeaderSize). InputError naming `file` when they cannot all be there.
+uint64_t rawPayloadOffset(uint64_t dataStart, uint64_t size, int64_t skip, uint64_t expected, const std::string& file);
+
 // decodeInterleaved and decodeChannel, read straight from the file: `voxels` voxels (of all
 // channels, or of `channel`) into the volume from voxel `firstVoxel` on. Pieces of 1 MiB are read
 // and decoded in parallel, so the payload is never held whole and the volume's pages are first
