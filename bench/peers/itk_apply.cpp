@@ -2,7 +2,6 @@
 // filter on float voxels, write uncompressed (as fathom writes by default). Timed from outside,
 // start to exit, by scripts/bench-commands.sh.
 // Usage: itk_apply IN OUT copy | gaussian SIGMA | median RADIUS | diffusion ITERATIONS CONDUCTANCE
-#include <itkCastImageFilter.h>
 #include <itkGradientAnisotropicDiffusionImageFilter.h>
 #include <itkImage.h>
 #include <itkImageFileReader.h>
@@ -25,29 +24,28 @@ int main(int argc, char** argv) {
   auto reader = itk::ImageFileReader<Image>::New();
   reader->SetFileName(argv[1]);
   Image::Pointer output;
+  auto run = [&](auto filter) {
+    filter->SetInput(reader->GetOutput());
+    filter->Update();
+    output = filter->GetOutput();
+  };
   if (operation == "copy") {
     reader->Update();
     output = reader->GetOutput();
   } else if (operation == "gaussian" && argc > 4) {
     auto filter = itk::SmoothingRecursiveGaussianImageFilter<Image, Image>::New();
-    filter->SetInput(reader->GetOutput());
     filter->SetSigma(std::atof(argv[4]));
-    filter->Update();
-    output = filter->GetOutput();
+    run(filter);
   } else if (operation == "median" && argc > 4) {
     auto filter = itk::MedianImageFilter<Image, Image>::New();
-    filter->SetInput(reader->GetOutput());
     filter->SetRadius(std::atoi(argv[4]));
-    filter->Update();
-    output = filter->GetOutput();
+    run(filter);
   } else if (operation == "diffusion" && argc > 5) {
     auto filter = itk::GradientAnisotropicDiffusionImageFilter<Image, Image>::New();
-    filter->SetInput(reader->GetOutput());
     filter->SetNumberOfIterations(std::atoi(argv[4]));
     filter->SetTimeStep(0.0625);  // ITK's stable step in 3D
     filter->SetConductanceParameter(std::atof(argv[5]));
-    filter->Update();
-    output = filter->GetOutput();
+    run(filter);
   } else {
     std::cerr << "itk_apply: unknown operation " << operation << "\n";
     return 2;
