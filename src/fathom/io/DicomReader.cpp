@@ -14,6 +14,7 @@
 #include <utility>
 
 #include "fathom/core/Error.h"
+#include "fathom/io/OutputFile.h"
 #include "fathom/io/VoxelDecoding.h"
 
 extern char** environ;
@@ -98,21 +99,12 @@ class Helper {
 // Writes all of `text`; false when the helper has stopped reading. SIGPIPE is blocked in this
 // thread meanwhile (a write to a closed pipe raises it for the writing thread) and any raised
 // consumed, so a helper that died early is an error here, not the end of the process.
-bool writeAll(int descriptor, const std::string& text) {
+bool writeRequest(int descriptor, const std::string& text) {
   sigset_t pipeSignal, previous;
   sigemptyset(&pipeSignal);
   sigaddset(&pipeSignal, SIGPIPE);
   pthread_sigmask(SIG_BLOCK, &pipeSignal, &previous);
-  bool complete = true;
-  for (size_t done = 0; done < text.size();) {
-    const ssize_t written = ::write(descriptor, text.data() + done, text.size() - done);
-    if (written < 0 && errno == EINTR) continue;
-    if (written <= 0) {
-      complete = false;
-      break;
-    }
-    done += size_t(written);
-  }
+  const bool complete = writeAllTo(descriptor, {reinterpret_cast<const uint8_t*>(text.data()), text.size()});
   const timespec now{0, 0};
   while (sigtimedwait(&pipeSignal, nullptr, &now) > 0) {
   }
@@ -219,7 +211,7 @@ Volume readDicomSeries(const std::vector<std::filesystem::path>& files, const st
   Helper helper(helperPath(), input, output);
   input.closeRead();
   output.closeWrite();
-  const bool sent = writeAll(input.write, request);
+  const bool sent = writeRequest(input.write, request);
   input.closeWrite();
   auto died = [&]() -> InputError {
     const int status = helper.wait();

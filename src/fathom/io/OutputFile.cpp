@@ -73,15 +73,21 @@ FileSink::~FileSink() {
   if (descriptor_ >= 0) ::close(descriptor_);
 }
 
+bool writeAllTo(int descriptor, std::span<const uint8_t> bytes) {
+  while (!bytes.empty()) {
+    const ssize_t written = ::write(descriptor, bytes.data(), bytes.size());
+    if (written < 0 && errno == EINTR) continue;
+    if (written == 0) errno = ENOSPC;
+    if (written <= 0) return false;
+    bytes = bytes.subspan(size_t(written));
+  }
+  return true;
+}
+
 void FileSink::write(std::span<const uint8_t> bytes) {
   if (descriptor_ < 0) throw Error(shownAs_.string() + ": written after it was closed");
-  while (!bytes.empty()) {
-    const ssize_t written = ::write(descriptor_, bytes.data(), bytes.size());
-    if (written < 0 && errno == EINTR) continue;
-    if (written <= 0) throw IoError(shownAs_.string() + ": write failed: " + systemReason(written < 0 ? errno : ENOSPC));
-    bytes = bytes.subspan(size_t(written));
-    written_ += uint64_t(written);
-  }
+  if (!writeAllTo(descriptor_, bytes)) throw IoError(shownAs_.string() + ": write failed: " + systemReason(errno));
+  written_ += bytes.size();
 }
 
 void FileSink::write(std::string_view text) {

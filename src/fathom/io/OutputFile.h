@@ -18,6 +18,10 @@ void checkWritable(const std::filesystem::path& path, bool overwrite);
 // Refuses to write over the file being read (IoError), with or without --force.
 void checkNotInput(const std::filesystem::path& output, const std::filesystem::path& input);
 
+// Writes all of `bytes` to an open descriptor (a file, a pipe), retrying interrupted writes;
+// false, with errno set, when it refuses.
+bool writeAllTo(int descriptor, std::span<const uint8_t> bytes);
+
 // A file written piece by piece, so that a volume is written from its own memory or in pieces of
 // a reused buffer instead of as one volume-sized copy. Errors throw IoError naming `shownAs` --
 // the name the user gave, not the temporary's -- with the system's reason ("no space left on the

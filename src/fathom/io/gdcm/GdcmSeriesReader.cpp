@@ -13,9 +13,6 @@
 #include <optional>
 #include <sstream>
 
-#include <unistd.h>
-
-#include <cerrno>
 #include <nlohmann/json.hpp>
 
 #include "fathom/core/Error.h"
@@ -24,6 +21,7 @@
 #include "fathom/io/DicomStructure.h"
 #include "fathom/io/FileBytes.h"
 #include "fathom/io/HeaderText.h"
+#include "fathom/io/OutputFile.h"
 #include "fathom/io/VoxelDecoding.h"
 
 namespace fathom {
@@ -319,15 +317,7 @@ int serveDicomRequest(std::istream& request, int output) {
   }
   const std::string text = header.dump() + "\n";
   auto send = [&](const void* data, size_t size) {
-    const char* bytes = static_cast<const char*>(data);
-    while (size > 0) {
-      const ssize_t written = ::write(output, bytes, size);
-      if (written < 0 && errno == EINTR) continue;
-      if (written <= 0) return false;
-      bytes += written;
-      size -= size_t(written);
-    }
-    return true;
+    return writeAllTo(output, {static_cast<const uint8_t*>(data), size});
   };
   if (!send(text.data(), text.size())) return 1;
   if (!header.value("ok", false)) return 2;
