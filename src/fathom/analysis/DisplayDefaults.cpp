@@ -77,20 +77,13 @@ float middleDeviation(std::span<const float> values, double center, double upTo,
   constexpr int kBins = 1 << 16;
   const double scale = kBins / double(extent.largest);
   auto binOf = [&](float deviation) { return std::min(kBins - 1, int(double(deviation) * scale)); };
-  const int64_t pieces = std::clamp<int64_t>(int64_t(values.size() >> 18), 1, 2 * int64_t(threadCount()));
-  const int64_t pieceSize = (int64_t(values.size()) + pieces - 1) / pieces;
-  auto forEachPiece = [&](auto&& body) {
-    parallelFor(0, pieces, 1, [&](int64_t begin, int64_t end) {
-      for (int64_t piece = begin; piece < end; ++piece)
-        body(piece, size_t(piece * pieceSize), std::min(values.size(), size_t((piece + 1) * pieceSize)));
-    });
-  };
-  std::vector<std::vector<uint32_t>> counts(static_cast<size_t>(pieces));
-  forEachPiece([&](int64_t piece, size_t first, size_t last) {
+  const Pieces pieces(int64_t(values.size()), int64_t(1) << 18);
+  std::vector<std::vector<uint32_t>> counts(static_cast<size_t>(pieces.count()));
+  pieces.forEach([&](int64_t piece, int64_t first, int64_t last) {
     counts[size_t(piece)].assign(kBins, 0);
     float deviation = 0;
-    for (size_t index = first; index < last; ++index)
-      if (deviationOf(values[index], deviation)) ++counts[size_t(piece)][size_t(binOf(deviation))];
+    for (int64_t index = first; index < last; ++index)
+      if (deviationOf(values[size_t(index)], deviation)) ++counts[size_t(piece)][size_t(binOf(deviation))];
   });
   const int64_t rank = extent.count / 2;
   int64_t before = 0;
@@ -101,11 +94,12 @@ float middleDeviation(std::span<const float> values, double center, double upTo,
     if (before + inBin > rank) break;
     before += inBin;
   }
-  std::vector<std::vector<float>> candidates(static_cast<size_t>(pieces));
-  forEachPiece([&](int64_t piece, size_t first, size_t last) {
+  std::vector<std::vector<float>> candidates(static_cast<size_t>(pieces.count()));
+  pieces.forEach([&](int64_t piece, int64_t first, int64_t last) {
     float deviation = 0;
-    for (size_t index = first; index < last; ++index)
-      if (deviationOf(values[index], deviation) && binOf(deviation) == middleBin) candidates[size_t(piece)].push_back(deviation);
+    for (int64_t index = first; index < last; ++index)
+      if (deviationOf(values[size_t(index)], deviation) && binOf(deviation) == middleBin)
+        candidates[size_t(piece)].push_back(deviation);
   });
   std::vector<float> inMiddle;
   for (const auto& local : candidates) inMiddle.insert(inMiddle.end(), local.begin(), local.end());

@@ -18,4 +18,9 @@ ThreadLimit::ThreadLimit(int threads)
 
 ThreadLimit::~ThreadLimit() { delete static_cast<tbb::global_control*>(control_); }
 
+Pieces::Pieces(int64_t count, int64_t shortest)
+    : total_(std::max<int64_t>(0, count)),
+      pieces_(std::clamp<int64_t>(total_ / std::max<int64_t>(1, shortest), 1, 2 * int64_t(threadCount()))),
+      size_((total_ + pieces_ - 1) / pieces_) {}
+
 }  // namespace fathom

@@ -8,6 +8,7 @@
 #include <tbb/task_arena.h>
 #include <tbb/task_group.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <utility>
 
@@ -36,6 +37,25 @@ T parallelReduce(int64_t begin, int64_t end, int64_t grain, T identity, Body&& b
       },
       [&](T a, T b) { return combine(std::move(a), std::move(b)); });
 }
+
+// A few contiguous pieces of [0, count), two per thread and none shorter than `shortest`, for
+// work that keeps state per piece too large for a reduction's many partials (a histogram of
+// 65536 counts): allocate `count()` of it, then run forEach(body(piece, begin, end)) in parallel.
+class Pieces {
+ public:
+  Pieces(int64_t count, int64_t shortest);
+  int64_t count() const { return pieces_; }
+  template <class Body>
+  void forEach(Body&& body) const {
+    parallelFor(0, pieces_, 1, [&](int64_t first, int64_t last) {
+      for (int64_t piece = first; piece < last; ++piece)
+        body(piece, piece * size_, std::min(total_, (piece + 1) * size_));
+    });
+  }
+
+ private:
+  int64_t total_, pieces_, size_;
+};
 
 // Runs work() on this thread as the root of its own task tree, for two reasons:
 // - cancellation: when a task throws (CancelledError for a superseded request), oneTBB cancels

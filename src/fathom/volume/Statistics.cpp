@@ -41,19 +41,15 @@ std::shared_ptr<FineHistogram> fineHistogram(std::span<const float> values, cons
   histogram->step = histogram->exact ? 1.0 : range > 0 ? range / (kFineBins - 1) : 1.0;
   const double scale = histogram->exact ? 1.0 : range > 0 ? (kFineBins - 1) / range : 0.0;
   const double offset = histogram->exact ? 0.0 : 0.5;
-  const int64_t pieces = std::clamp<int64_t>(int64_t(values.size() >> 18), 1, 2 * int64_t(threadCount()));
-  std::vector<std::vector<uint32_t>> counts(static_cast<size_t>(pieces));
-  const int64_t pieceSize = (int64_t(values.size()) + pieces - 1) / pieces;
-  parallelFor(0, pieces, 1, [&](int64_t begin, int64_t end) {
-    for (int64_t piece = begin; piece < end; ++piece) {
-      std::vector<uint32_t>& local = counts[size_t(piece)];
-      local.assign(bins, 0);
-      const size_t first = size_t(piece * pieceSize), last = std::min(values.size(), size_t((piece + 1) * pieceSize));
-      for (size_t index = first; index < last; ++index) {
-        const float value = values[index];
-        if (!std::isfinite(value)) continue;
-        ++local[size_t((double(value) - stats.min) * scale + offset)];
-      }
+  const Pieces pieces(int64_t(values.size()), int64_t(1) << 18);
+  std::vector<std::vector<uint32_t>> counts(static_cast<size_t>(pieces.count()));
+  pieces.forEach([&](int64_t piece, int64_t first, int64_t last) {
+    std::vector<uint32_t>& local = counts[size_t(piece)];
+    local.assign(bins, 0);
+    for (int64_t index = first; index < last; ++index) {
+      const float value = values[size_t(index)];
+      if (!std::isfinite(value)) continue;
+      ++local[size_t((double(value) - stats.min) * scale + offset)];
     }
   });
   histogram->counts.assign(bins, 0);
